@@ -1,0 +1,23 @@
+# The method as a library: one source file per stage, no printing, no exiting.
+add_library(geograsp
+  src/io.cpp
+  src/io_pcd.cpp
+  src/io_ply.cpp
+  src/config.cpp
+  src/frames.cpp
+  src/geometry.cpp
+  src/spatial_grid.cpp
+  src/crop.cpp
+  src/table.cpp
+  src/clusters.cpp
+  src/outliers.cpp
+  src/object_axis.cpp
+  src/grasping_areas.cpp
+  src/surface.cpp
+  src/ranking.cpp
+  src/pipeline.cpp
+  src/json_output.cpp
+)
+target_include_directories(geograsp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(geograsp PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE liblzf::liblzf)
+target_compile_options(geograsp PRIVATE -Wall -Wextra -Wpedantic)

@@ -1,0 +1,21 @@
+// Stage 3: Euclidean cluster extraction (paper: "an Euclidean Cluster
+// Extraction process from the Point Cloud Library is run to detect each of the
+// K objects' clouds C_k"). Same definition as PCL's: the connected components
+// of the graph that joins points closer than the tolerance.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "geograsp/cloud.hpp"
+#include "geograsp/settings.hpp"
+
+namespace geograsp {
+
+/// Clusters of points[candidates] with min_points <= size <= max_points, as
+/// cloud indices in ascending order; largest cluster first, ties by first index.
+std::vector<std::vector<std::uint32_t>> euclidean_clusters(const std::vector<Vec3>& points,
+                                                           const std::vector<std::uint32_t>& candidates,
+                                                           const ClusterSettings& settings);
+
+}  // namespace geograsp

@@ -1,0 +1,34 @@
+// Reading and writing Settings as JSON, and --set key=value overrides.
+// Unknown keys, wrong types and out-of-range values throw ConfigError naming the key.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "geograsp/settings.hpp"
+
+namespace geograsp {
+
+/// Applies a configuration document (nested objects, e.g. {"table": {"seed": 1}})
+/// on top of `settings`. `origin` (a file name) prefixes error messages.
+void apply_config(Settings& settings, const nlohmann::json& doc, const std::string& origin = "config");
+
+/// Reads a JSON configuration file and applies it on top of `settings`.
+void apply_config_file(Settings& settings, const std::string& path);
+
+/// Applies one "key=value" override; the value is JSON (1.5, true, [0,-1,0]) or a bare string.
+void apply_override(Settings& settings, const std::string& assignment);
+
+/// Checks the rules that involve several values (min <= max, frames, ...).
+void validate(const Settings& settings);
+
+/// Every value, nested by section, as config/default.json holds it.
+nlohmann::json to_json(const Settings& settings);
+
+/// One row per value: key, unit, default (as JSON text), doc. For the README and `geograsp-cli config`.
+struct ParamRow {
+  std::string key, unit, default_value, doc, range;
+};
+std::vector<ParamRow> describe_params();
+
+}  // namespace geograsp

@@ -1,0 +1,28 @@
+// Which frame the cloud is in, and the transform into the camera frame
+// (x right, y down, z forward) that every stage works in.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <optional>
+#include <string>
+
+#include "geograsp/cloud.hpp"
+#include "geograsp/settings.hpp"
+
+namespace geograsp {
+
+struct CameraFrame {
+  Eigen::Isometry3d T_camera_cloud = Eigen::Isometry3d::Identity();  ///< maps cloud coordinates into the camera frame
+  std::string source;   ///< "camera", "viewpoint", "viewpoint_ignored", "zup"
+  std::string warning;  ///< non-empty when the file's own frame information was overruled
+  std::optional<Vec3> up_camera;  ///< the z-up frame's +z in camera coordinates (input.frame = zup)
+};
+
+/// Decides the frame from the settings and, for PCD files, the VIEWPOINT.
+CameraFrame camera_frame(const LoadedCloud& loaded, const InputSettings& settings);
+
+/// Row-major 4x4 <-> isometry.
+Eigen::Isometry3d to_isometry(const Mat4& m);
+Mat4 to_mat4(const Eigen::Isometry3d& T);
+
+}  // namespace geograsp

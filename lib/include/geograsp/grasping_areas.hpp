@@ -1,0 +1,53 @@
+// Stages 4c-7 (paper, "Grasping areas" and the start of "Grasping points
+// ranking"): the cutting plane gamma and cutting cloud D, the two geometric
+// rules that pick the initial points p1, p2, the spherical grasping areas Q1,
+// Q2 around them, and their voxelization.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "geograsp/geometry.hpp"
+
+namespace geograsp {
+
+/// gamma: through the centroid c, normal n_gamma parallel to the main axis v.
+Plane cutting_plane(const Vec3& centroid, const Vec3& axis);
+
+/// D: positions of the points within `distance_m` of gamma.
+std::vector<std::uint32_t> cutting_cloud(const std::vector<Vec3>& points, const Plane& gamma, float distance_m);
+
+enum class GraspRule {
+  lying_along_x,        ///< side view, v parallel to the table and to X_C: extremes of D in Z_C
+  standing_or_along_z,  ///< side view otherwise: extremes of D in X_C
+  top_view_along_x,     ///< top view, v along X_C: extremes of D in Y_C
+  top_view_other,       ///< top view otherwise: extremes of D in X_C
+};
+const char* to_string(GraspRule rule);
+
+struct InitialPoints {
+  GraspRule rule = GraspRule::standing_or_along_z;
+  bool top_view = false;
+  Vec3 direction = Vec3::UnitX();  ///< the camera axis along which p1 (minimum) and p2 (maximum) are taken
+  std::uint32_t first = 0, second = 0;  ///< positions of p1, p2 in the object cloud
+};
+
+/// The paper's rules 1 and 2, and the original implementation's top view
+/// (table normal within acos(top_view_cos) of the optical axis). `cut` must not be empty.
+InitialPoints initial_points(const std::vector<Vec3>& points, const std::vector<std::uint32_t>& cut, const Vec3& axis,
+                             const Vec3& table_normal, float top_view_cos);
+
+/// r = area_radius_factor x fingertip width, or shrink x w_obj / 2 when w_obj <= 2r.
+float area_radius(float object_width_m, float fingertip_width_m, float radius_factor, float shrink);
+
+/// Q = S(center, radius) intersected with the object cloud: positions, in cloud order.
+std::vector<std::uint32_t> sphere_points(const std::vector<Vec3>& points, const Vec3& center, float radius);
+
+/// One representative per voxel of edge `leaf_m` (grid aligned to the origin,
+/// like PCL's VoxelGrid): the member nearest the voxel's centroid, so that
+/// every candidate contact is a measured point. Voxels in order of first member.
+std::vector<std::uint32_t> voxel_representatives(const std::vector<Vec3>& points,
+                                                 const std::vector<std::uint32_t>& members, float leaf_m);
+
+}  // namespace geograsp

@@ -1,0 +1,23 @@
+// The JSON document of one cloud, schema "geograsp/1" (docs/output-schema.json).
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "geograsp/cloud.hpp"
+#include "geograsp/pipeline.hpp"
+#include "geograsp/settings.hpp"
+
+namespace geograsp {
+
+inline constexpr const char* kSchema = "geograsp/1";
+inline constexpr const char* kVersion = "0.1.0";
+
+/// Everything about one processed cloud. Coordinates are in the camera frame,
+/// in metres, rounded to the micrometre.
+nlohmann::json scene_json(const LoadedCloud& input, const SceneResult& result, const Settings& settings);
+
+/// The document of a cloud that could not be processed.
+nlohmann::json error_json(const std::string& path, const std::string& message);
+
+}  // namespace geograsp

@@ -1,0 +1,20 @@
+// Stage 4a: statistical outlier removal (paper: "we begin by filtering outliers
+// from the surface in order to reduce noise"). The definition is PCL's
+// StatisticalOutlierRemoval: a point is an outlier when its mean distance to
+// its k nearest neighbours exceeds the mean of those distances over the cloud
+// by more than stddev_mult standard deviations.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "geograsp/cloud.hpp"
+
+namespace geograsp {
+
+/// Positions (0 .. points.size()-1, ascending) of the points that are kept.
+/// k == 0, or fewer than k + 1 points, keeps everything.
+std::vector<std::uint32_t> remove_statistical_outliers(const std::vector<Vec3>& points, std::size_t k,
+                                                       double stddev_mult);
+
+}  // namespace geograsp

@@ -1,0 +1,82 @@
+// The method, stage by stage: compute_grasps() segments the scene and runs
+// grasp_object() on every object. Read it top to bottom next to the paper.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "geograsp/cloud.hpp"
+#include "geograsp/frames.hpp"
+#include "geograsp/grasping_areas.hpp"
+#include "geograsp/object_axis.hpp"
+#include "geograsp/ranking.hpp"
+#include "geograsp/settings.hpp"
+#include "geograsp/table.hpp"
+
+namespace geograsp {
+
+enum class ObjectStatus {
+  ok,                   ///< at least one ranked pair within the grasper's amplitude
+  no_valid_pair,        ///< no usable pair; the grasp is the initial points, ranked (fallback = true)
+  too_wide,             ///< every pair is wider than grasp.max_amplitude_m
+  too_few_points,       ///< fewer than grasp.min_object_points after outlier removal
+  empty_cutting_cloud,  ///< no point within grasp.cutting_plane_distance_m of the cutting plane
+  degenerate,           ///< no extent to grasp across (all points equal, or p1 = p2)
+};
+const char* to_string(ObjectStatus status);
+
+struct Grasp {
+  std::array<Vec3, 2> contacts{};  ///< q1 (thumb side: minimum along the rule's axis), q2
+  std::array<Vec3, 2> normals{};   ///< unit, towards the camera; zero when unknown
+  std::array<double, 2> curvatures{};  ///< Pauly curvature, unscaled
+  double width_m = 0.0;
+  PairScore score;
+  bool fallback = false;  ///< the initial points p1, p2 (status no_valid_pair)
+};
+
+struct ObjectResult {
+  int id = 0;
+  std::vector<std::uint32_t> indices;  ///< input-cloud indices of the cluster
+  std::size_t filtered_points = 0;     ///< after outlier removal
+  ObjectAxis axis;
+  double distance_to_camera_m = 0.0;   ///< of the centroid
+  InitialPoints initial;
+  bool has_initial = false;
+  std::array<Vec3, 2> initial_points{};
+  double object_width_m = 0.0;  ///< w_obj = |p1 - p2|
+  double area_radius_m = 0.0;   ///< r
+  std::size_t cutting_points = 0;
+  std::array<std::size_t, 2> area_points{}, candidates{};
+  std::size_t pairs_evaluated = 0, pairs_too_wide = 0;
+  ObjectStatus status = ObjectStatus::ok;
+  std::string message;
+  std::vector<Grasp> grasps;
+  double time_ms = 0.0;  ///< grasping areas and ranking (the paper's Table 3 measure)
+};
+
+struct StageTimes {
+  double frame_ms = 0, crop_ms = 0, table_ms = 0, clusters_ms = 0, objects_ms = 0, total_ms = 0;
+};
+
+struct SceneResult {
+  CameraFrame frame;
+  std::size_t points = 0, finite_points = 0, cropped_points = 0;
+  std::string table_source;  ///< "ransac", "fallback" (no table found) or "disabled"
+  TableFit table;            ///< the RANSAC result (when run)
+  Vec3 table_normal = Vec3(0, -1, 0);  ///< camera frame, towards the camera: the one the rules used
+  std::vector<ObjectResult> objects;
+  std::vector<int> pick_order;          ///< ids of objects with a grasp, nearest the camera first
+  std::vector<std::uint32_t> labels;    ///< per input point: 0 none/removed, 1 table, 2 + k object k
+  StageTimes times;
+  std::vector<std::string> warnings;
+};
+
+/// The whole method on one cloud (in its own frame; `frame` maps it to the camera).
+SceneResult compute_grasps(const Cloud& cloud, const CameraFrame& frame, const Settings& settings);
+
+/// Stages 4-9 on one object's points (camera frame).
+ObjectResult grasp_object(const std::vector<Vec3>& points, const Vec3& table_normal, const GraspSettings& settings);
+
+}  // namespace geograsp

@@ -1,0 +1,175 @@
+// Every configurable value of geograsp, with its default. This struct is the
+// one home of each value: config/default.json, --set key=value, the README
+// table and the "config" block of the JSON output are all derived from
+// for_each_param() below.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace geograsp {
+
+using Mat4 = std::array<double, 16>;  ///< row-major 4x4 transform
+
+inline constexpr Mat4 kIdentity4 = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct InputSettings {
+  std::int64_t max_points = 4'000'000;  ///< refuse clouds with more points
+  std::string viewpoint = "auto";       ///< PCD VIEWPOINT policy: auto, honour, ignore
+  std::string frame = "camera";         ///< frame of the cloud: camera or zup
+  Mat4 T_zup_camera = kIdentity4;       ///< camera pose in the z-up frame (frame = zup)
+};
+
+/// Stage 1: pass-through box in the camera frame (the paper's z-cut).
+struct CropSettings {
+  double min_x_m = -kInf, max_x_m = kInf;
+  double min_y_m = -kInf, max_y_m = kInf;
+  double min_z_m = 0.0, max_z_m = 1.5;
+};
+
+/// Stage 2: table plane by RANSAC.
+struct TableSettings {
+  bool enabled = true;
+  double distance_threshold_m = 0.01;
+  std::int64_t max_iterations = 1000;
+  double probability = 0.999;
+  std::int64_t sample_points = 20000;  ///< points that score each hypothesis
+  std::int64_t seed = 12345;
+  double min_inlier_fraction = 0.05;    ///< of the cropped points
+  double max_below_fraction = 0.25;     ///< more points beneath the plane: an object face, not a table
+  std::array<double, 3> fallback_normal = {0.0, -1.0, 0.0};  ///< camera frame, used without a table
+};
+
+/// Stage 3: Euclidean cluster extraction.
+struct ClusterSettings {
+  double tolerance_m = 0.01;
+  std::int64_t min_points = 200;
+  std::int64_t max_points = 1'000'000;
+};
+
+/// Stages 4-9: one object.
+struct GraspSettings {
+  std::int64_t outlier_neighbours = 50;   ///< statistical outlier removal: k
+  double outlier_stddev = 1.0;            ///< statistical outlier removal: std-dev multiplier
+  std::int64_t min_object_points = 10;    ///< fewer after filtering: too_few_points
+  double cutting_plane_distance_m = 0.007;
+  double top_view_cos = 0.9;              ///< |cos(table normal, Z_C)| above this: top view
+  double fingertip_width_m = 0.025;
+  double area_radius_factor = 2.0;        ///< r = factor * fingertip width
+  double area_shrink = 0.9;               ///< r = shrink * w_obj / 2 when w_obj <= 2r
+  double voxel_factor = 0.5;              ///< voxel leaf = factor * fingertip width
+  double normal_radius_m = 0.015;
+  double max_amplitude_m = 0.177;         ///< grasperMaxAmplitude
+  double w1 = 1.5;
+  double w2 = 1.0;
+  std::int64_t top_k = 1;
+};
+
+struct OutputSettings {
+  bool timings = true;  ///< per-stage timings in the JSON (off for byte-identical output)
+};
+
+struct Settings {
+  InputSettings input;
+  CropSettings crop;
+  TableSettings table;
+  ClusterSettings cluster;
+  GraspSettings grasp;
+  OutputSettings output;
+};
+
+/// What for_each_param() tells about a value besides its key.
+struct ParamSpec {
+  const char* unit;  ///< "m", "rad", "" (dimensionless), "points", ...
+  const char* doc;   ///< one sentence: the effect of the value
+  double min = -kInf;
+  double max = kInf;
+  bool min_exclusive = false;
+  std::vector<std::string> choices = {};  ///< for strings
+};
+
+/// Calls f(key, field, spec) for every configurable value. S is Settings or
+/// const Settings; f is overloaded on the field types used above.
+template <class S, class F>
+void for_each_param(S& s, F&& f) {
+  f("input.max_points", s.input.max_points,
+    ParamSpec{"points", "Clouds with more points are refused before any allocation.", 1, 1e9});
+  f("input.viewpoint", s.input.viewpoint,
+    ParamSpec{"", "PCD VIEWPOINT: honour maps points into the sensor frame; ignore leaves them; auto honours it "
+                  "unless it puts the cloud behind the sensor.",
+              -kInf, kInf, false, {"auto", "honour", "ignore"}});
+  f("input.frame", s.input.frame,
+    ParamSpec{"", "camera: points are in the camera frame (x right, y down, z forward); zup: points are in a "
+                  "z-up robot/table frame and input.T_zup_camera gives the camera pose in it.",
+              -kInf, kInf, false, {"camera", "zup"}});
+  f("input.T_zup_camera", s.input.T_zup_camera,
+    ParamSpec{"m", "Camera pose in the z-up frame (row-major 4x4, maps camera coordinates into the z-up frame); "
+                   "used when input.frame is zup."});
+  f("crop.min_x_m", s.crop.min_x_m, ParamSpec{"m", "Points with x below this (camera frame) are dropped."});
+  f("crop.max_x_m", s.crop.max_x_m, ParamSpec{"m", "Points with x above this are dropped."});
+  f("crop.min_y_m", s.crop.min_y_m, ParamSpec{"m", "Points with y below this are dropped."});
+  f("crop.max_y_m", s.crop.max_y_m, ParamSpec{"m", "Points with y above this are dropped."});
+  f("crop.min_z_m", s.crop.min_z_m, ParamSpec{"m", "Points nearer than this along the optical axis are dropped."});
+  f("crop.max_z_m", s.crop.max_z_m,
+    ParamSpec{"m", "Points farther than this along the optical axis are dropped (the paper's z-cut, 1.5 m)."});
+  f("table.enabled", s.table.enabled,
+    ParamSpec{"", "Find and remove the table plane; off: the whole cloud is one object (pre-segmented clouds)."});
+  f("table.distance_threshold_m", s.table.distance_threshold_m,
+    ParamSpec{"m", "RANSAC inlier distance; points up to this far above the plane count as table.", 0, 1, true});
+  f("table.max_iterations", s.table.max_iterations,
+    ParamSpec{"", "Upper bound on RANSAC hypotheses (fewer when the adaptive test stops earlier).", 1, 1e7});
+  f("table.probability", s.table.probability,
+    ParamSpec{"", "RANSAC stops once an all-inlier sample has been drawn with this probability.", 0, 1, true});
+  f("table.sample_points", s.table.sample_points,
+    ParamSpec{"points", "Hypotheses are scored on this many points drawn once with the seed; the winner is refined "
+                        "on all points.",
+              3, 1e9});
+  f("table.seed", s.table.seed, ParamSpec{"", "Seed of the RANSAC sampler (fixed: same input, same plane).", 0, 4294967295.0});
+  f("table.min_inlier_fraction", s.table.min_inlier_fraction,
+    ParamSpec{"", "A plane holding a smaller share of the cropped points is not a table.", 0, 1});
+  f("table.max_below_fraction", s.table.max_below_fraction,
+    ParamSpec{"", "A plane with a larger share of the cropped points beneath it (away from the camera) is a face of "
+                  "an isolated object, not a table.",
+              0, 1});
+  f("table.fallback_normal", s.table.fallback_normal,
+    ParamSpec{"", "Table normal (camera frame, towards the camera) when no table is used or found; the paper's "
+                  "Y_C parallel to the table normal."});
+  f("cluster.tolerance_m", s.cluster.tolerance_m,
+    ParamSpec{"m", "Euclidean clustering: points closer than this join one object.", 0, 1, true});
+  f("cluster.min_points", s.cluster.min_points, ParamSpec{"points", "Smaller clusters are not objects.", 1, 1e9});
+  f("cluster.max_points", s.cluster.max_points, ParamSpec{"points", "Larger clusters are not objects.", 1, 1e9});
+  f("grasp.outlier_neighbours", s.grasp.outlier_neighbours,
+    ParamSpec{"points", "Statistical outlier removal: neighbours in each point's mean distance; 0 disables it.", 0, 1000});
+  f("grasp.outlier_stddev", s.grasp.outlier_stddev,
+    ParamSpec{"", "Statistical outlier removal: points farther than mean + this x std-dev are dropped.", 0, 100, true});
+  f("grasp.min_object_points", s.grasp.min_object_points,
+    ParamSpec{"points", "Objects with fewer points after outlier removal get status too_few_points.", 3, 1e9});
+  f("grasp.cutting_plane_distance_m", s.grasp.cutting_plane_distance_m,
+    ParamSpec{"m", "Cutting cloud D: object points within this distance of the cutting plane (paper: 7 mm).", 0, 1, true});
+  f("grasp.top_view_cos", s.grasp.top_view_cos,
+    ParamSpec{"", "Top view when |cos| of the angle between table normal and optical axis exceeds this.", 0, 1});
+  f("grasp.fingertip_width_m", s.grasp.fingertip_width_m,
+    ParamSpec{"m", "The paper's fingerTipWidth: sets the grasp-area radius and the voxel size.", 0, 1, true});
+  f("grasp.area_radius_factor", s.grasp.area_radius_factor,
+    ParamSpec{"", "Grasp-area radius r = factor x fingertip width (paper: 2).", 0, 100, true});
+  f("grasp.area_shrink", s.grasp.area_shrink,
+    ParamSpec{"", "When w_obj <= 2r, r = shrink x w_obj / 2 (paper: 0.9; original code: 0.7).", 0, 1, true});
+  f("grasp.voxel_factor", s.grasp.voxel_factor,
+    ParamSpec{"", "Voxel leaf of the grasp areas = factor x fingertip width (paper: 0.5).", 0, 100, true});
+  f("grasp.normal_radius_m", s.grasp.normal_radius_m,
+    ParamSpec{"m", "Neighbourhood radius of normals and curvature (Pauly) at each candidate contact.", 0, 1, true});
+  f("grasp.max_amplitude_m", s.grasp.max_amplitude_m,
+    ParamSpec{"m", "grasperMaxAmplitude: contact pairs farther apart are discarded.", 0, 10, true});
+  f("grasp.w1", s.grasp.w1, ParamSpec{"", "Weight of r1 (distance to the cutting plane, perpendicularity).", 0, 1000, true});
+  f("grasp.w2", s.grasp.w2, ParamSpec{"", "Weight of r2 (curvature, antipodality).", 0, 1000, true});
+  f("grasp.top_k", s.grasp.top_k, ParamSpec{"", "Grasps kept per object, best first.", 1, 10000});
+  f("output.timings", s.output.timings,
+    ParamSpec{"", "Write per-stage timings; off gives byte-identical output for the same input."});
+}
+
+}  // namespace geograsp

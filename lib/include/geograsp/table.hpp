@@ -1,0 +1,32 @@
+// Stage 2: the table plane T by RANSAC (paper, "Scene segmentation"), its
+// normal oriented towards the camera, and the points above it.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "geograsp/geometry.hpp"
+#include "geograsp/settings.hpp"
+
+namespace geograsp {
+
+struct TableFit {
+  bool found = false;      ///< a plane that passes as a table
+  Plane plane;             ///< the best plane (also when rejected), normal towards the camera
+  std::vector<std::uint32_t> inliers;  ///< cloud indices within the distance threshold
+  std::size_t below = 0;   ///< candidates farther than the threshold beneath the plane
+  std::size_t above = 0;   ///< candidates farther than the threshold above it
+  std::size_t iterations = 0;
+  std::string reason;      ///< why no table, when !found
+};
+
+/// RANSAC over points[candidates] (camera frame). Deterministic for a given seed.
+TableFit find_table(const std::vector<Vec3>& points, const std::vector<std::uint32_t>& candidates,
+                    const TableSettings& settings);
+
+/// Candidates more than `min_height_m` above the plane (on the camera's side).
+std::vector<std::uint32_t> above_plane(const std::vector<Vec3>& points, const std::vector<std::uint32_t>& candidates,
+                                       const Plane& plane, float min_height_m);
+
+}  // namespace geograsp

@@ -1,0 +1,96 @@
+#include "geograsp/clusters.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <tuple>
+
+#include "spatial_grid.hpp"
+
+namespace geograsp {
+namespace {
+
+struct DisjointSets {
+  std::vector<std::uint32_t> parent;
+  explicit DisjointSets(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
+  std::uint32_t find(std::uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+  bool unite(std::uint32_t a, std::uint32_t b) {
+    a = find(a), b = find(b);
+    if (a == b) return false;
+    if (a > b) std::swap(a, b);
+    parent[b] = a;
+    return true;
+  }
+};
+
+}  // namespace
+
+std::vector<std::vector<std::uint32_t>> euclidean_clusters(const std::vector<Vec3>& points,
+                                                           const std::vector<std::uint32_t>& candidates,
+                                                           const ClusterSettings& s) {
+  std::vector<std::vector<std::uint32_t>> clusters;
+  if (candidates.empty()) return clusters;
+  const float tol = float(s.tolerance_m);
+  const float tol2 = tol * tol;
+  // Cells small enough that any two points of one cell are closer than the
+  // tolerance: each cell is connected by itself, and two cells are joined as
+  // soon as one pair of their points is.
+  const float cell = tol / std::sqrt(3.0f) * 0.999f;
+  const detail::SpatialGrid grid(points, candidates, cell);
+
+  // Neighbour offsets within reach (two cells per axis), one of each +/- pair.
+  std::vector<detail::SpatialGrid::Coords> offsets;
+  for (int dx = -2; dx <= 2; ++dx)
+    for (int dy = -2; dy <= 2; ++dy)
+      for (int dz = -2; dz <= 2; ++dz) {
+        if (std::make_tuple(dx, dy, dz) <= std::make_tuple(0, 0, 0)) continue;
+        const float gx = float(std::max(std::abs(dx) - 1, 0)), gy = float(std::max(std::abs(dy) - 1, 0)),
+                    gz = float(std::max(std::abs(dz) - 1, 0));
+        if ((gx * gx + gy * gy + gz * gz) * cell * cell >= tol2) continue;  // cells too far apart
+        offsets.push_back({dx, dy, dz});
+      }
+
+  DisjointSets sets(grid.cell_count());
+  for (std::size_t a = 0; a < grid.cell_count(); ++a) {
+    const auto& ca = grid.cell_coords(a);
+    for (const auto& o : offsets) {
+      const std::int64_t b = grid.find({ca[0] + o[0], ca[1] + o[1], ca[2] + o[2]});
+      if (b < 0 || sets.find(std::uint32_t(a)) == sets.find(std::uint32_t(b))) continue;
+      bool joined = false;
+      for (std::uint32_t i = grid.begin(a); i < grid.end(a) && !joined; ++i)
+        for (std::uint32_t j = grid.begin(b); j < grid.end(b); ++j)
+          if ((grid.point(i) - grid.point(j)).squaredNorm() < tol2) {
+            joined = true;
+            break;
+          }
+      if (joined) sets.unite(std::uint32_t(a), std::uint32_t(b));
+    }
+  }
+
+  // Gather members by root cell.
+  std::vector<std::int64_t> cluster_of(grid.cell_count(), -1);
+  std::vector<std::vector<std::uint32_t>> all;
+  for (std::size_t c = 0; c < grid.cell_count(); ++c) {
+    const std::uint32_t root = sets.find(std::uint32_t(c));
+    if (cluster_of[root] < 0) {
+      cluster_of[root] = std::int64_t(all.size());
+      all.emplace_back();
+    }
+    auto& members = all[std::size_t(cluster_of[root])];
+    for (std::uint32_t sl = grid.begin(c); sl < grid.end(c); ++sl) members.push_back(candidates[grid.member(sl)]);
+  }
+  for (auto& members : all) {
+    if (std::int64_t(members.size()) < s.min_points || std::int64_t(members.size()) > s.max_points) continue;
+    std::sort(members.begin(), members.end());
+    clusters.push_back(std::move(members));
+  }
+  std::sort(clusters.begin(), clusters.end(), [](const auto& x, const auto& y) {
+    return x.size() != y.size() ? x.size() > y.size() : x.front() < y.front();
+  });
+  return clusters;
+}
+
+}  // namespace geograsp

@@ -1,0 +1,90 @@
+#include <lzf.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "io_detail.hpp"
+
+namespace geograsp {
+
+LoadedCloud parse_cloud(const std::string& bytes, const std::string& name, const ReadLimits& limits) {
+  if (bytes.empty()) throw InputError(name, "empty file");
+  if (bytes.compare(0, 4, "ply\n") == 0 || bytes.compare(0, 5, "ply\r\n") == 0)
+    return detail::parse_ply(bytes, name, limits);
+  return detail::parse_pcd(bytes, name, limits);
+}
+
+LoadedCloud read_cloud(const std::string& path, const ReadLimits& limits) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) throw InputError(path, std::strerror(errno));
+  if (S_ISDIR(st.st_mode)) throw InputError(path, "is a directory, not a cloud file");
+  if (!S_ISREG(st.st_mode)) throw InputError(path, "is not a regular file");
+  if (st.st_size == 0) throw InputError(path, "empty file");
+  // A cloud at the point limit with generous fields stays well below this.
+  const std::int64_t max_bytes = std::max<std::int64_t>(std::int64_t(1) << 28, limits.max_points * 256);
+  if (std::int64_t(st.st_size) > max_bytes)
+    throw InputError(path, "file of " + std::to_string(st.st_size) + " bytes is larger than any cloud of " +
+                               std::to_string(limits.max_points) + " points (input.max_points)");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, std::string("cannot open: ") + std::strerror(errno));
+  std::string bytes(std::size_t(st.st_size), '\0');
+  in.read(bytes.data(), std::streamsize(bytes.size()));
+  if (std::size_t(in.gcount()) != bytes.size()) throw InputError(path, "read error");
+  return parse_cloud(bytes, path, limits);
+}
+
+void write_file_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp" + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError(path, std::string("cannot write: ") + std::strerror(errno));
+    out.write(text.data(), std::streamsize(text.size()));
+    out.flush();
+    if (!out) {
+      std::remove(tmp.c_str());
+      throw InputError(path, "write failed (disk full?)");
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    std::remove(tmp.c_str());
+    throw InputError(path, "cannot rename the temporary file: " + why);
+  }
+}
+
+void write_labelled_pcd(const std::string& path, const Cloud& cloud, const std::vector<std::uint32_t>& labels) {
+  if (labels.size() != cloud.size()) throw Error("write_labelled_pcd: one label per point is required");
+  const std::size_t n = cloud.size();
+  const bool colour = cloud.rgba.size() == n && n > 0;
+  std::ostringstream header;
+  header << "# .PCD v0.7 - Point Cloud Data file format (geograsp labels: 0 none, 1 table, 2+k object k)\n"
+         << "VERSION 0.7\n"
+         << (colour ? "FIELDS x y z rgba label\nSIZE 4 4 4 4 4\nTYPE F F F U U\nCOUNT 1 1 1 1 1\n"
+                    : "FIELDS x y z label\nSIZE 4 4 4 4\nTYPE F F F U\nCOUNT 1 1 1 1\n")
+         << "WIDTH " << (cloud.organized() ? cloud.width : n) << "\nHEIGHT " << (cloud.organized() ? cloud.height : 1)
+         << "\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << n << "\nDATA binary_compressed\n";
+  // Columns: x..., y..., z..., [rgba...], label...
+  std::string raw;
+  raw.reserve(n * (colour ? 20 : 16));
+  auto put = [&](const void* p) { raw.append(static_cast<const char*>(p), 4); };
+  for (int a = 0; a < 3; ++a)
+    for (const Vec3& p : cloud.points) put(&p[a]);
+  if (colour)
+    for (std::uint32_t c : cloud.rgba) put(&c);
+  for (std::uint32_t l : labels) put(&l);
+  std::string packed(raw.size() + raw.size() / 2 + 64, '\0');
+  unsigned int size = raw.empty() ? 0 : lzf_compress(raw.data(), unsigned(raw.size()), packed.data(), unsigned(packed.size()));
+  if (size == 0 && !raw.empty()) throw Error("write_labelled_pcd: compression failed");
+  const std::uint32_t sizes[2] = {std::uint32_t(size), std::uint32_t(raw.size())};
+  std::string text = header.str();
+  text.append(reinterpret_cast<const char*>(sizes), 8);
+  text.append(packed.data(), size);
+  write_file_atomically(path, text);
+}
+
+}  // namespace geograsp

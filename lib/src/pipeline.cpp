@@ -1,0 +1,215 @@
+#include "geograsp/pipeline.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "geograsp/clusters.hpp"
+#include "geograsp/crop.hpp"
+#include "geograsp/outliers.hpp"
+#include "geograsp/surface.hpp"
+
+namespace geograsp {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+std::string fmt_m(double v) {
+  std::ostringstream o;
+  o.precision(3);
+  o << std::fixed << v << " m";
+  return o.str();
+}
+
+// Candidates of one grasping area: voxel representatives with their surface,
+// estimated from the object points near the area.
+std::vector<Candidate> area_candidates(const std::vector<Vec3>& pts, const Vec3& center, float radius,
+                                       const GraspSettings& s, std::size_t& area_points) {
+  const std::vector<std::uint32_t> area = sphere_points(pts, center, radius);
+  area_points = area.size();
+  const float leaf = float(s.voxel_factor * s.fingertip_width_m);
+  const std::vector<std::uint32_t> reps = voxel_representatives(pts, area, leaf);
+  const std::vector<std::uint32_t> pool = sphere_points(pts, center, radius + float(s.normal_radius_m));
+  std::vector<Candidate> out;
+  out.reserve(reps.size());
+  for (std::uint32_t i : reps) out.push_back({pts[i], estimate_surface(pts, pool, pts[i], float(s.normal_radius_m))});
+  return out;
+}
+
+Grasp make_grasp(const Candidate& a, const Candidate& b, const PairScore& score, bool fallback) {
+  Grasp g;
+  g.contacts = {a.point, b.point};
+  g.normals = {a.surface.normal, b.surface.normal};
+  g.curvatures = {a.surface.curvature, b.surface.curvature};
+  g.width_m = double((b.point - a.point).norm());
+  g.score = score;
+  g.fallback = fallback;
+  return g;
+}
+
+}  // namespace
+
+const char* to_string(ObjectStatus s) {
+  switch (s) {
+    case ObjectStatus::ok: return "ok";
+    case ObjectStatus::no_valid_pair: return "no_valid_pair";
+    case ObjectStatus::too_wide: return "too_wide";
+    case ObjectStatus::too_few_points: return "too_few_points";
+    case ObjectStatus::empty_cutting_cloud: return "empty_cutting_cloud";
+    case ObjectStatus::degenerate: return "degenerate";
+  }
+  return "unknown";
+}
+
+ObjectResult grasp_object(const std::vector<Vec3>& raw, const Vec3& table_normal, const GraspSettings& s) {
+  const auto t0 = Clock::now();
+  ObjectResult o;
+  auto finish = [&](ObjectStatus status, std::string message) {
+    o.status = status;
+    o.message = std::move(message);
+    o.time_ms = ms_since(t0);
+    return o;
+  };
+
+  // 4. Outlier removal, centroid c and main axis v, cutting plane gamma and cutting cloud D.
+  std::vector<Vec3> pts;
+  for (std::uint32_t i : remove_statistical_outliers(raw, std::size_t(s.outlier_neighbours), s.outlier_stddev))
+    pts.push_back(raw[i]);
+  o.filtered_points = pts.size();
+  if (std::int64_t(pts.size()) < s.min_object_points)
+    return finish(ObjectStatus::too_few_points, std::to_string(pts.size()) + " points after outlier removal, fewer than " +
+                                                    std::to_string(s.min_object_points));
+  o.axis = object_axis(pts, table_normal);
+  o.distance_to_camera_m = double(o.axis.centroid.norm());
+  if (o.axis.degenerate) return finish(ObjectStatus::degenerate, "all points coincide");
+  const Plane gamma = cutting_plane(o.axis.centroid, o.axis.axis);
+  const std::vector<std::uint32_t> cut = cutting_cloud(pts, gamma, float(s.cutting_plane_distance_m));
+  o.cutting_points = cut.size();
+  if (cut.empty())
+    return finish(ObjectStatus::empty_cutting_cloud,
+                  "no point within " + fmt_m(s.cutting_plane_distance_m) + " of the cutting plane");
+
+  // 5. The geometric rules give the initial points p1, p2.
+  o.initial = initial_points(pts, cut, o.axis.axis, table_normal, float(s.top_view_cos));
+  o.has_initial = true;
+  const Vec3 p1 = pts[o.initial.first], p2 = pts[o.initial.second];
+  o.initial_points = {p1, p2};
+  o.object_width_m = double((p2 - p1).norm());
+  if (!(o.object_width_m > 1e-6))
+    return finish(ObjectStatus::degenerate, "the initial points coincide: no width along the grasp direction");
+
+  // 6-8. Grasping areas Q1, Q2, voxelized, with normals and curvatures.
+  const float r = area_radius(float(o.object_width_m), float(s.fingertip_width_m), float(s.area_radius_factor),
+                              float(s.area_shrink));
+  o.area_radius_m = r;
+  const std::vector<Candidate> q1 = area_candidates(pts, p1, r, s, o.area_points[0]);
+  const std::vector<Candidate> q2 = area_candidates(pts, p2, r, s, o.area_points[1]);
+  o.candidates = {q1.size(), q2.size()};
+
+  // 9. Ranking with equation (1).
+  const Ranking ranking = rank_pairs(q1, q2, gamma, {s.w1, s.w2, s.max_amplitude_m, std::size_t(s.top_k)});
+  o.pairs_evaluated = ranking.evaluated;
+  o.pairs_too_wide = ranking.too_wide;
+  for (const RankedPair& p : ranking.best) o.grasps.push_back(make_grasp(q1[p.first], q2[p.second], p.score, false));
+  if (!o.grasps.empty()) return finish(ObjectStatus::ok, "");
+  if (ranking.too_wide > 0 && ranking.evaluated == 0)
+    return finish(ObjectStatus::too_wide, "all " + std::to_string(ranking.too_wide) + " pairs are wider than " +
+                                              fmt_m(s.max_amplitude_m) + " (narrowest " + fmt_m(ranking.narrowest_m) +
+                                              ")");
+
+  // 10. No usable pair: the initial points, ranked like any pair.
+  const std::vector<std::uint32_t> all_near1 = sphere_points(pts, p1, float(s.normal_radius_m));
+  const std::vector<std::uint32_t> all_near2 = sphere_points(pts, p2, float(s.normal_radius_m));
+  const Candidate c1{p1, estimate_surface(pts, all_near1, p1, float(s.normal_radius_m))};
+  const Candidate c2{p2, estimate_surface(pts, all_near2, p2, float(s.normal_radius_m))};
+  PairScore score = score_pair(c1, c2, gamma, AreaScale::of(q1, gamma), AreaScale::of(q2, gamma), s.w1, s.w2);
+  o.grasps.push_back(make_grasp(c1, c2, score, true));
+  return finish(ObjectStatus::no_valid_pair,
+                "no pair of candidates had normals on both contacts; the grasp is the initial points p1, p2");
+}
+
+SceneResult compute_grasps(const Cloud& cloud, const CameraFrame& frame, const Settings& s) {
+  const auto t_total = Clock::now();
+  SceneResult out;
+  out.frame = frame;
+  out.points = cloud.size();
+  out.labels.assign(cloud.size(), 0);
+  if (!frame.warning.empty()) out.warnings.push_back(frame.warning);
+
+  // Into the camera frame.
+  auto t = Clock::now();
+  std::vector<Vec3> pts(cloud.points);
+  if (!frame.T_camera_cloud.isApprox(Eigen::Isometry3d::Identity())) {
+    const Eigen::Isometry3f T = frame.T_camera_cloud.cast<float>();
+    for (Vec3& p : pts) p = T * p;
+  }
+  for (const Vec3& p : pts) out.finite_points += is_finite(p);
+  out.times.frame_ms = ms_since(t);
+
+  // 1. z-cut.
+  t = Clock::now();
+  const std::vector<std::uint32_t> cropped = crop(pts, s.crop);
+  out.cropped_points = cropped.size();
+  out.times.crop_ms = ms_since(t);
+  if (out.finite_points == 0) out.warnings.push_back("the cloud has no finite point");
+  else if (cropped.empty()) out.warnings.push_back("no point lies inside the crop box; are the coordinates in metres?");
+
+  // 2. Table plane, and the points above it.
+  t = Clock::now();
+  std::vector<std::uint32_t> above;
+  out.table_normal = Vec3(float(s.table.fallback_normal[0]), float(s.table.fallback_normal[1]),
+                          float(s.table.fallback_normal[2])).normalized();
+  if (frame.up_camera) out.table_normal = frame.up_camera->normalized();
+  if (s.table.enabled && !cropped.empty()) {
+    out.table = find_table(pts, cropped, s.table);
+    if (out.table.found) {
+      out.table_source = "ransac";
+      out.table_normal = out.table.plane.normal;
+      for (std::uint32_t i : out.table.inliers) out.labels[i] = 1;
+      above = above_plane(pts, cropped, out.table.plane, float(s.table.distance_threshold_m));
+    } else {
+      out.table_source = "fallback";
+      out.warnings.push_back("no table: " + out.table.reason + "; the whole cloud is one object");
+    }
+  } else {
+    out.table_source = s.table.enabled ? "fallback" : "disabled";
+  }
+  out.times.table_ms = ms_since(t);
+
+  // 3. Objects: Euclidean clusters above the table, or the whole cloud.
+  t = Clock::now();
+  std::vector<std::vector<std::uint32_t>> clusters;
+  if (out.table_source == "ransac")
+    clusters = euclidean_clusters(pts, above, s.cluster);
+  else if (!cropped.empty())
+    clusters.push_back(cropped);
+  out.times.clusters_ms = ms_since(t);
+
+  // 4-9. Each object.
+  t = Clock::now();
+  for (std::size_t k = 0; k < clusters.size(); ++k) {
+    std::vector<Vec3> object;
+    object.reserve(clusters[k].size());
+    for (std::uint32_t i : clusters[k]) object.push_back(pts[i]);
+    ObjectResult o = grasp_object(object, out.table_normal, s.grasp);
+    o.id = int(k);
+    o.indices = std::move(clusters[k]);
+    for (std::uint32_t i : o.indices) out.labels[i] = std::uint32_t(2 + k);
+    out.objects.push_back(std::move(o));
+  }
+  out.times.objects_ms = ms_since(t);
+
+  // The paper's clear-the-table order: nearest object first.
+  for (const ObjectResult& o : out.objects)
+    if (!o.grasps.empty()) out.pick_order.push_back(o.id);
+  std::stable_sort(out.pick_order.begin(), out.pick_order.end(), [&](int a, int b) {
+    return out.objects[std::size_t(a)].distance_to_camera_m < out.objects[std::size_t(b)].distance_to_camera_m;
+  });
+  if (out.objects.empty() && !cropped.empty()) out.warnings.push_back("no object found above the table");
+  out.times.total_ms = ms_since(t_total);
+  return out;
+}
+
+}  // namespace geograsp

@@ -1,0 +1,91 @@
+#include "geograsp/ranking.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace geograsp {
+
+PairScore score(const std::array<double, 2>& d, const std::array<double, 2>& lambda,
+                const std::array<double, 2>& cos_alpha, double cos_beta, double w1, double w2) {
+  PairScore s;
+  s.plane_distance_scaled = d;
+  s.curvature_scaled = lambda;
+  s.cos_alpha = cos_alpha;
+  s.cos_beta = cos_beta;
+  s.r1 = (1.0 - d[0]) + (1.0 - d[1]) - (cos_beta - 0.2) * 10.0;
+  s.r2 = (1.0 - lambda[0]) + (1.0 - lambda[1]) + cos_alpha[0] + cos_alpha[1] - std::abs(cos_alpha[0] - cos_alpha[1]);
+  s.rank = w1 * s.r1 + w2 * s.r2;
+  return s;
+}
+
+AreaScale AreaScale::of(const std::vector<Candidate>& area, const Plane& gamma) {
+  AreaScale a;
+  bool first = true;
+  for (const Candidate& c : area) {
+    if (!c.surface.valid) continue;
+    const double d = std::abs(double(gamma.signed_distance(c.point)));
+    const double k = c.surface.curvature;
+    if (first) {
+      a.dist_min = a.dist_max = d;
+      a.curv_min = a.curv_max = k;
+      first = false;
+    }
+    a.dist_min = std::min(a.dist_min, d), a.dist_max = std::max(a.dist_max, d);
+    a.curv_min = std::min(a.curv_min, k), a.curv_max = std::max(a.curv_max, k);
+  }
+  return a;
+}
+
+namespace {
+double scale01(double v, double lo, double hi) {
+  if (!(hi > lo)) return 0.0;
+  return std::clamp((v - lo) / (hi - lo), 0.0, 1.0);
+}
+}  // namespace
+
+double AreaScale::dist(double d) const { return scale01(d, dist_min, dist_max); }
+double AreaScale::curv(double c) const { return scale01(c, curv_min, curv_max); }
+
+PairScore score_pair(const Candidate& q1, const Candidate& q2, const Plane& gamma, const AreaScale& s1,
+                     const AreaScale& s2, double w1, double w2) {
+  const Eigen::Vector3d w = (q2.point - q1.point).cast<double>().normalized();
+  const auto cos_with = [&](const Vec3& n) { return std::abs(w.dot(n.cast<double>())); };
+  return score({s1.dist(std::abs(double(gamma.signed_distance(q1.point)))),
+                s2.dist(std::abs(double(gamma.signed_distance(q2.point))))},
+               {s1.curv(q1.surface.curvature), s2.curv(q2.surface.curvature)},
+               {cos_with(q1.surface.normal), cos_with(q2.surface.normal)}, cos_with(gamma.normal), w1, w2);
+}
+
+Ranking rank_pairs(const std::vector<Candidate>& q1, const std::vector<Candidate>& q2, const Plane& gamma,
+                   const RankingOptions& o) {
+  Ranking r;
+  const AreaScale s1 = AreaScale::of(q1, gamma), s2 = AreaScale::of(q2, gamma);
+  double narrowest = std::numeric_limits<double>::infinity();
+  for (std::uint32_t i = 0; i < q1.size(); ++i) {
+    for (std::uint32_t j = 0; j < q2.size(); ++j) {
+      const double width = double((q2[j].point - q1[i].point).norm());
+      if (!q1[i].surface.valid || !q2[j].surface.valid || !(width > 1e-9)) {
+        ++r.unusable;
+        continue;
+      }
+      narrowest = std::min(narrowest, width);
+      if (width > o.max_amplitude_m) {
+        ++r.too_wide;
+        continue;
+      }
+      ++r.evaluated;
+      RankedPair p{i, j, width, score_pair(q1[i], q2[j], gamma, s1, s2, o.w1, o.w2)};
+      // Insert after every pair ranked at least as high: ties keep the first found.
+      auto pos = std::find_if(r.best.begin(), r.best.end(),
+                              [&](const RankedPair& b) { return b.score.rank < p.score.rank; });
+      if (std::size_t(pos - r.best.begin()) >= o.top_k) continue;
+      r.best.insert(pos, p);
+      if (r.best.size() > o.top_k) r.best.pop_back();
+    }
+  }
+  r.narrowest_m = std::isfinite(narrowest) ? narrowest : 0.0;
+  return r;
+}
+
+}  // namespace geograsp

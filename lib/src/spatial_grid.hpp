@@ -1,0 +1,52 @@
+// A uniform grid over a subset of points, hashed by cell: the search structure
+// of the clustering and outlier stages. Cells and their points are kept in a
+// fixed order, so every query gives the same answer on every run.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "geograsp/cloud.hpp"
+
+namespace geograsp::detail {
+
+class SpatialGrid {
+ public:
+  using Coords = std::array<std::int32_t, 3>;
+
+  /// Indexes points[indices[m]] for every member m = 0 .. indices.size()-1 in cells of edge `cell_m`.
+  SpatialGrid(const std::vector<Vec3>& points, const std::vector<std::uint32_t>& indices, float cell_m);
+
+  float cell_size() const { return cell_; }
+  std::size_t cell_count() const { return coords_.size(); }
+  const Coords& cell_coords(std::size_t c) const { return coords_[c]; }
+  /// Slots [begin, end) of cell c; member(slot) and point(slot) read them.
+  std::uint32_t begin(std::size_t c) const { return start_[c]; }
+  std::uint32_t end(std::size_t c) const { return start_[c + 1]; }
+  std::uint32_t member(std::uint32_t slot) const { return members_[slot]; }
+  const Vec3& point(std::uint32_t slot) const { return points_[slot]; }
+  /// Cell holding integer coordinates c, or -1.
+  std::int64_t find(const Coords& c) const;
+  Coords coords_of(const Vec3& p) const;
+
+  /// The k nearest members of q as (squared distance, member), nearest first,
+  /// ties broken by member. Fewer when the grid holds fewer than k.
+  void nearest(const Vec3& q, std::size_t k, std::vector<std::pair<float, std::uint32_t>>& out) const;
+
+ private:
+  float cell_;
+  float inv_cell_;
+  std::vector<Coords> coords_;         // one per occupied cell, in key order
+  std::vector<std::uint32_t> start_;   // cell c holds slots [start_[c], start_[c+1])
+  std::vector<std::uint32_t> members_; // member of each slot
+  std::vector<Vec3> points_;           // coordinates of each slot
+  std::vector<std::int32_t> table_;    // open-addressing hash of cell coordinates -> cell, -1 empty
+  std::uint64_t mask_ = 0;
+  Coords lo_{}, hi_{};                 // bounds of the occupied cells
+
+  std::size_t slot_of(std::uint64_t key) const;
+};
+
+}  // namespace geograsp::detail
