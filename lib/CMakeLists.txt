@@ -21,3 +21,9 @@ add_library(geograsp
 target_include_directories(geograsp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(geograsp PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE liblzf::liblzf)
 target_compile_options(geograsp PRIVATE -Wall -Wextra -Wpedantic)
+
+# Virtual depth camera over simple shapes: clouds with a known answer for the
+# tests (and the bundled object set).
+add_library(geograsp_synth src/synth/raycast.cpp)
+target_link_libraries(geograsp_synth PUBLIC geograsp)
+target_compile_options(geograsp_synth PRIVATE -Wall -Wextra -Wpedantic)

@@ -1,1 +1,34 @@
+find_package(Catch2 2 REQUIRED)
+# PCL is the oracle: our readers and stages are checked against PCL's own.
+find_package(PCL 1.10 REQUIRED COMPONENTS common io filters search kdtree segmentation sample_consensus features)
+include(Catch)
 
+add_executable(geograsp_tests
+  main.cpp
+  test_ranking.cpp
+  test_stages.cpp
+  test_io.cpp
+  test_config.cpp
+  test_known_answer.cpp
+  test_real.cpp
+  test_cli.cpp
+)
+target_link_libraries(geograsp_tests PRIVATE geograsp geograsp_synth Catch2::Catch2 ${PCL_LIBRARIES})
+target_include_directories(geograsp_tests PRIVATE ${PCL_INCLUDE_DIRS} ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(geograsp_tests PRIVATE
+  GEOGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GEOGRASP_CLI="$<TARGET_FILE:geograsp-cli>")
+add_dependencies(geograsp_tests geograsp-cli)
+catch_discover_tests(geograsp_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# The JSON output against docs/output-schema.json (python3-jsonschema, Debian).
+add_test(NAME output_schema
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_schema.py $<TARGET_FILE:geograsp-cli> ${PROJECT_SOURCE_DIR})
+
+# CLI smoke tests: exit codes and the first line of the messages.
+add_test(NAME cli_help COMMAND geograsp-cli --help)
+set_tests_properties(cli_help PROPERTIES PASS_REGULAR_EXPRESSION "grasp.*config")
+add_test(NAME cli_version COMMAND geograsp-cli --version)
+set_tests_properties(cli_version PROPERTIES PASS_REGULAR_EXPRESSION "geograsp-cli [0-9]+\\.[0-9]+\\.[0-9]+")
+add_test(NAME cli_no_subcommand COMMAND geograsp-cli)
+set_tests_properties(cli_no_subcommand PROPERTIES WILL_FAIL TRUE)

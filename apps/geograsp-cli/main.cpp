@@ -1,10 +1,10 @@
 // geograsp-cli: grasping points for the objects of tabletop point clouds.
 // The CLI owns everything the library does not: logging (spdlog, stderr),
 // output files and exit codes.
-#include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <iomanip>
@@ -22,9 +22,9 @@ namespace {
 
 // Exit codes (README, "Exit status").
 constexpr int kExitOk = 0;
-constexpr int kExitInput = 1;   // a cloud or the configuration could not be used
-constexpr int kExitUsage = 2;   // bad command line
-constexpr int kExitNoGrasp = 3; // every cloud was read, but some cloud has no object with a grasp
+constexpr int kExitInput = 1;    // a cloud or the configuration could not be used
+constexpr int kExitUsage = 2;    // bad command line
+constexpr int kExitNoGrasp = 3;  // every cloud was read, but some cloud has no object with a grasp
 
 using nlohmann::json;
 
@@ -59,7 +59,8 @@ std::string table_text(const json& doc) {
   }
   o << ": " << in["points"] << " points, table " << doc["table"]["source"].get<std::string>() << ", "
     << doc["objects"].size() << " objects, pick order " << doc["pick_order"].dump() << "\n";
-  o << "  id  points  status           dist_m  width_m   rank     r1     r2  contact 1 (m)              contact 2 (m)\n";
+  o << "  id  points  status           dist_m  width_m   rank     r1     r2  contact 1 (m)              contact 2 "
+       "(m)\n";
   for (const json& obj : doc["objects"]) {
     o << std::setw(4) << obj["id"].get<int>() << std::setw(8) << obj["points"].get<int>() << "  " << std::left
       << std::setw(15) << obj["status"].get<std::string>() << std::right;
@@ -95,7 +96,8 @@ int run_grasp(const GraspOptions& opt) {
     return kExitInput;
   }
   if (opt.clouds.size() > 1 && !opt.labels_out.empty() && opt.labels_out.find("{name}") == std::string::npos) {
-    spdlog::error("--labels-out needs a {{name}} placeholder when several clouds are given (e.g. out/{{name}}.labels.pcd)");
+    spdlog::error(
+        "--labels-out needs a {{name}} placeholder when several clouds are given (e.g. out/{{name}}.labels.pcd)");
     return kExitUsage;
   }
 
@@ -181,9 +183,10 @@ int main(int argc, char** argv) {
   spdlog::set_default_logger(logger);
   spdlog::set_level(spdlog::level::info);
 
-  CLI::App app{"geograsp: grasping points on 3D point clouds of tabletop scenes "
-               "(Zapata-Impata et al., IJARS 2019)",
-               "geograsp-cli"};
+  CLI::App app{
+      "geograsp: grasping points on 3D point clouds of tabletop scenes "
+      "(Zapata-Impata et al., IJARS 2019)",
+      "geograsp-cli"};
   app.set_version_flag("--version", std::string("geograsp-cli ") + geograsp::kVersion);
   app.require_subcommand(1);
 
@@ -192,7 +195,8 @@ int main(int argc, char** argv) {
   CLI::App* grasp = app.add_subcommand("grasp", "Compute grasps for every object of each cloud; JSON to stdout or -o");
   grasp->add_option("CLOUD", g.clouds, "PCD or PLY files")->required();
   grasp->add_option("-c,--config", g.config_file, "JSON configuration file (see config/default.json)");
-  grasp->add_option("--set", g.overrides, "Override one value: key=value (repeatable), e.g. grasp.top_k=3");
+  grasp->add_option("--set", g.overrides, "Override one value: key=value (repeatable), e.g. grasp.top_k=3")
+      ->allow_extra_args(false);
   grasp->add_option("-o,--output", g.output, "Write the JSON here instead of stdout (written atomically)");
   grasp->add_option("--labels-out", g.labels_out,
                     "Write the input cloud with a label field (0 none, 1 table, 2+k object k); "

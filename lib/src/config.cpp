@@ -19,7 +19,9 @@ std::string show(const json& v) {
   return s.size() > 60 ? s.substr(0, 57) + "..." : s;
 }
 
-std::string last_segment(const std::string& key) { return key.substr(key.rfind('.') + 1); }
+std::string last_segment(const std::string& key) {
+  return key.substr(key.rfind('.') + 1);
+}
 
 // Applies one JSON value to one field, with the checks its ParamSpec asks for.
 struct Setter {
@@ -50,9 +52,12 @@ struct Setter {
   void set(double& f, const ParamSpec& spec) {
     if (value.is_null()) {  // "no limit", for bounds
       const std::string name = last_segment(key);
-      if (name.rfind("min", 0) == 0) f = -kInf;
-      else if (name.rfind("max", 0) == 0) f = kInf;
-      else fail("expects a number, got null");
+      if (name.rfind("min", 0) == 0)
+        f = -kInf;
+      else if (name.rfind("max", 0) == 0)
+        f = kInf;
+      else
+        fail("expects a number, got null");
       return;
     }
     const double d = number(value);
@@ -109,7 +114,9 @@ struct Setter {
 struct Dumper {
   json& out;
   template <class T>
-  static json value_of(const T& v) { return json(v); }
+  static json value_of(const T& v) {
+    return json(v);
+  }
   static json value_of(const double& v) { return std::isfinite(v) ? json(v) : json(nullptr); }
   template <class T>
   void operator()(const char* key, const T& field, const ParamSpec&) {

@@ -78,7 +78,8 @@ void write_labelled_pcd(const std::string& path, const Cloud& cloud, const std::
     for (std::uint32_t c : cloud.rgba) put(&c);
   for (std::uint32_t l : labels) put(&l);
   std::string packed(raw.size() + raw.size() / 2 + 64, '\0');
-  unsigned int size = raw.empty() ? 0 : lzf_compress(raw.data(), unsigned(raw.size()), packed.data(), unsigned(packed.size()));
+  unsigned int size =
+      raw.empty() ? 0 : lzf_compress(raw.data(), unsigned(raw.size()), packed.data(), unsigned(packed.size()));
   if (size == 0 && !raw.empty()) throw Error("write_labelled_pcd: compression failed");
   const std::uint32_t sizes[2] = {std::uint32_t(size), std::uint32_t(raw.size())};
   std::string text = header.str();

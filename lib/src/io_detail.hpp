@@ -65,21 +65,57 @@ inline double read_scalar(const unsigned char* p, int size, char kind, bool swap
     for (int i = 0; i < size / 2; ++i) std::swap(b[i], b[size - 1 - i]);
   switch (kind) {
     case 'F':
-      if (size == 4) { float f; std::memcpy(&f, b, 4); return f; }
-      { double d; std::memcpy(&d, b, 8); return d; }
+      if (size == 4) {
+        float f;
+        std::memcpy(&f, b, 4);
+        return f;
+      }
+      {
+        double d;
+        std::memcpy(&d, b, 8);
+        return d;
+      }
     case 'I':
       switch (size) {
-        case 1: { std::int8_t v; std::memcpy(&v, b, 1); return v; }
-        case 2: { std::int16_t v; std::memcpy(&v, b, 2); return v; }
-        case 4: { std::int32_t v; std::memcpy(&v, b, 4); return v; }
-        default: { std::int64_t v; std::memcpy(&v, b, 8); return double(v); }
+        case 1: {
+          std::int8_t v;
+          std::memcpy(&v, b, 1);
+          return v;
+        }
+        case 2: {
+          std::int16_t v;
+          std::memcpy(&v, b, 2);
+          return v;
+        }
+        case 4: {
+          std::int32_t v;
+          std::memcpy(&v, b, 4);
+          return v;
+        }
+        default: {
+          std::int64_t v;
+          std::memcpy(&v, b, 8);
+          return double(v);
+        }
       }
     default:
       switch (size) {
         case 1: return b[0];
-        case 2: { std::uint16_t v; std::memcpy(&v, b, 2); return v; }
-        case 4: { std::uint32_t v; std::memcpy(&v, b, 4); return v; }
-        default: { std::uint64_t v; std::memcpy(&v, b, 8); return double(v); }
+        case 2: {
+          std::uint16_t v;
+          std::memcpy(&v, b, 2);
+          return v;
+        }
+        case 4: {
+          std::uint32_t v;
+          std::memcpy(&v, b, 4);
+          return v;
+        }
+        default: {
+          std::uint64_t v;
+          std::memcpy(&v, b, 8);
+          return double(v);
+        }
       }
   }
 }

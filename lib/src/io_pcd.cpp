@@ -19,7 +19,9 @@ struct Field {
   std::size_t offset = 0;  // within a point (binary) / within a field column (compressed: see below)
 };
 
-[[noreturn]] void fail(const std::string& name, const std::string& problem) { throw InputError(name, problem); }
+[[noreturn]] void fail(const std::string& name, const std::string& problem) {
+  throw InputError(name, problem);
+}
 
 std::uint64_t header_uint(const std::string& name, std::string_view key, const std::vector<std::string_view>& w,
                           std::size_t i) {
@@ -115,7 +117,8 @@ LoadedCloud parse_pcd(const std::string& bytes, const std::string& name, const R
     Field& f = fields[i];
     if (sizes[i] != 1 && sizes[i] != 2 && sizes[i] != 4 && sizes[i] != 8)
       fail(name, "PCD header: field " + f.name + " has SIZE " + std::to_string(sizes[i]) + " (1, 2, 4 or 8 expected)");
-    if (types[i] == 'F' && sizes[i] < 4) fail(name, "PCD header: float field " + f.name + " has SIZE " + std::to_string(sizes[i]));
+    if (types[i] == 'F' && sizes[i] < 4)
+      fail(name, "PCD header: float field " + f.name + " has SIZE " + std::to_string(sizes[i]));
     if (counts[i] < 1 || counts[i] > 100000)
       fail(name, "PCD header: field " + f.name + " has COUNT " + std::to_string(counts[i]));
     f.size = int(sizes[i]);
@@ -124,8 +127,9 @@ LoadedCloud parse_pcd(const std::string& bytes, const std::string& name, const R
     f.offset = std::size_t(point_size);
     point_size += sizes[i] * counts[i];
   }
-  if (point_size > (1u << 20)) fail(name, "PCD header: points of " + std::to_string(point_size) + " bytes (at most 1 MiB)");
-  const Field* fx = nullptr, *fy = nullptr, *fz = nullptr, *frgb = nullptr, *flabel = nullptr;
+  if (point_size > (1u << 20))
+    fail(name, "PCD header: points of " + std::to_string(point_size) + " bytes (at most 1 MiB)");
+  const Field *fx = nullptr, *fy = nullptr, *fz = nullptr, *frgb = nullptr, *flabel = nullptr;
   for (const Field& f : fields) {
     if (f.name == "x") fx = &f;
     if (f.name == "y") fy = &f;
@@ -146,8 +150,8 @@ LoadedCloud parse_pcd(const std::string& bytes, const std::string& name, const R
                    " exceeds the limit of " + std::to_string(cap) + " points (input.max_points)");
   if (!have_points) points = width * height;
   if (points != width * height)
-    fail(name, "PCD header: POINTS " + std::to_string(points) + " differs from WIDTH x HEIGHT = " +
-                   std::to_string(width * height));
+    fail(name, "PCD header: POINTS " + std::to_string(points) +
+                   " differs from WIDTH x HEIGHT = " + std::to_string(width * height));
   out.cloud.width = std::uint32_t(width);
   out.cloud.height = std::uint32_t(height);
   out.format = "pcd/" + data;
@@ -195,12 +199,13 @@ LoadedCloud parse_pcd(const std::string& bytes, const std::string& name, const R
     std::uint64_t values = 0;
     for (const Field& f : fields) values += f.count;
     if (remaining / (2 * values) + 1 < n)
-      fail(name, "truncated: the header promises " + std::to_string(n) + " points but only " + std::to_string(remaining) +
-                     " bytes follow");
+      fail(name, "truncated: the header promises " + std::to_string(n) + " points but only " +
+                     std::to_string(remaining) + " bytes follow");
     std::vector<double> row(values);
     std::vector<std::size_t> first_value(fields.size());
     for (std::size_t f = 0, v = 0; f < fields.size(); v += fields[f].count, ++f) first_value[f] = v;
-    const std::size_t ix = first_value[std::size_t(fx - fields.data())], iy = first_value[std::size_t(fy - fields.data())],
+    const std::size_t ix = first_value[std::size_t(fx - fields.data())],
+                      iy = first_value[std::size_t(fy - fields.data())],
                       iz = first_value[std::size_t(fz - fields.data())];
     std::size_t i = 0, line_no = 0;
     while (next_line(bytes, pos, line)) {
@@ -212,7 +217,8 @@ LoadedCloud parse_pcd(const std::string& bytes, const std::string& name, const R
         fail(name, "data line " + std::to_string(line_no) + ": " + std::to_string(w.size()) + " values, expected " +
                        std::to_string(values));
       for (std::size_t v = 0; v < values; ++v)
-        if (!parse_double(w[v], row[v])) fail(name, "data line " + std::to_string(line_no) + ": " + quote(w[v]) + " is not a number");
+        if (!parse_double(w[v], row[v]))
+          fail(name, "data line " + std::to_string(line_no) + ": " + quote(w[v]) + " is not a number");
       c.points[i] = Vec3(float(row[ix]), float(row[iy]), float(row[iz]));
       if (frgb) {
         const double v = row[first_value[std::size_t(frgb - fields.data())]];
@@ -223,7 +229,9 @@ LoadedCloud parse_pcd(const std::string& bytes, const std::string& name, const R
           c.rgba[i] = std::uint32_t(std::clamp(v, 0.0, 4294967295.0));
         }
       }
-      if (flabel) c.labels[i] = std::uint32_t(std::clamp(row[first_value[std::size_t(flabel - fields.data())]], 0.0, 4294967295.0));
+      if (flabel)
+        c.labels[i] =
+            std::uint32_t(std::clamp(row[first_value[std::size_t(flabel - fields.data())]], 0.0, 4294967295.0));
       ++i;
     }
     if (i < n) fail(name, "truncated: " + std::to_string(i) + " of the header's " + std::to_string(n) + " points");

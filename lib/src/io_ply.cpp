@@ -10,10 +10,10 @@ namespace {
 
 struct Property {
   std::string name;
-  int size = 4;          // bytes of the value (of each list item)
-  char kind = 'F';       // 'F', 'I', 'U'
+  int size = 4;     // bytes of the value (of each list item)
+  char kind = 'F';  // 'F', 'I', 'U'
   bool list = false;
-  int count_size = 1;    // bytes of a list's length
+  int count_size = 1;  // bytes of a list's length
   char count_kind = 'U';
   std::size_t offset = 0;  // within a fixed-size element
 };
@@ -32,10 +32,16 @@ struct Element {
   }
 };
 
-[[noreturn]] void fail(const std::string& name, const std::string& problem) { throw InputError(name, problem); }
+[[noreturn]] void fail(const std::string& name, const std::string& problem) {
+  throw InputError(name, problem);
+}
 
 bool ply_type(std::string_view t, int& size, char& kind) {
-  struct T { const char* name; int size; char kind; };
+  struct T {
+    const char* name;
+    int size;
+    char kind;
+  };
   static const T types[] = {{"char", 1, 'I'},  {"int8", 1, 'I'},    {"uchar", 1, 'U'},  {"uint8", 1, 'U'},
                             {"short", 2, 'I'}, {"int16", 2, 'I'},   {"ushort", 2, 'U'}, {"uint16", 2, 'U'},
                             {"int", 4, 'I'},   {"int32", 4, 'I'},   {"uint", 4, 'U'},   {"uint32", 4, 'U'},
@@ -158,7 +164,8 @@ LoadedCloud parse_ply(const std::string& bytes, const std::string& name, const R
             k += 1 + std::size_t(len);
             continue;
           }
-          if (!parse_double(w[k], v[p])) fail(name, "line " + std::to_string(line_no) + ": " + quote(w[k]) + " is not a number");
+          if (!parse_double(w[k], v[p]))
+            fail(name, "line " + std::to_string(line_no) + ": " + quote(w[k]) + " is not a number");
           ++k;
         }
         auto val = [&](const Property* p) { return v[std::size_t(p - e.props.data())]; };
@@ -199,8 +206,8 @@ LoadedCloud parse_ply(const std::string& bytes, const std::string& name, const R
       }
   }
   if (vertex.fixed() && (end - pos) / vertex.size() < n)
-    fail(name, "truncated: the header promises " + std::to_string(n) + " vertices (" + std::to_string(n * vertex.size()) +
-                   " bytes) but " + std::to_string(end - pos) + " bytes follow");
+    fail(name, "truncated: the header promises " + std::to_string(n) + " vertices (" +
+                   std::to_string(n * vertex.size()) + " bytes) but " + std::to_string(end - pos) + " bytes follow");
   c.points.resize(n);
   if (colour) c.rgba.resize(n);
   if (pl) c.labels.resize(n);

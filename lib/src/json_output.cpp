@@ -1,8 +1,7 @@
-#include "geograsp/json.hpp"
-
 #include <cmath>
 
 #include "geograsp/config.hpp"
+#include "geograsp/json.hpp"
 
 namespace geograsp {
 namespace {
@@ -15,7 +14,9 @@ json num(double v) {
   const double r = std::round(v * 1e6) / 1e6;
   return r == 0.0 ? 0.0 : r;  // no "-0.0"
 }
-json vec(const Vec3& v) { return json::array({num(v.x()), num(v.y()), num(v.z())}); }
+json vec(const Vec3& v) {
+  return json::array({num(v.x()), num(v.y()), num(v.z())});
+}
 template <std::size_t N>
 json arr(const std::array<double, N>& a) {
   json out = json::array();
@@ -120,12 +121,8 @@ json scene_json(const LoadedCloud& in, const SceneResult& r, const Settings& s) 
               {"warnings", r.warnings}};
   if (s.output.timings) {
     const StageTimes& t = r.times;
-    doc["timings_ms"] = {{"load", nullptr},
-                         {"frame", num(t.frame_ms)},
-                         {"crop", num(t.crop_ms)},
-                         {"table", num(t.table_ms)},
-                         {"clusters", num(t.clusters_ms)},
-                         {"objects", num(t.objects_ms)},
+    doc["timings_ms"] = {{"load", nullptr},          {"frame", num(t.frame_ms)},       {"crop", num(t.crop_ms)},
+                         {"table", num(t.table_ms)}, {"clusters", num(t.clusters_ms)}, {"objects", num(t.objects_ms)},
                          {"total", num(t.total_ms)}};
   }
   return doc;

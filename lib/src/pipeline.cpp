@@ -14,7 +14,9 @@ namespace geograsp {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
 
 std::string fmt_m(double v) {
   std::ostringstream o;
@@ -79,7 +81,8 @@ ObjectResult grasp_object(const std::vector<Vec3>& raw, const Vec3& table_normal
     pts.push_back(raw[i]);
   o.filtered_points = pts.size();
   if (std::int64_t(pts.size()) < s.min_object_points)
-    return finish(ObjectStatus::too_few_points, std::to_string(pts.size()) + " points after outlier removal, fewer than " +
+    return finish(ObjectStatus::too_few_points, std::to_string(pts.size()) +
+                                                    " points after outlier removal, fewer than " +
                                                     std::to_string(s.min_object_points));
   o.axis = object_axis(pts, table_normal);
   o.distance_to_camera_m = double(o.axis.centroid.norm());
@@ -109,7 +112,12 @@ ObjectResult grasp_object(const std::vector<Vec3>& raw, const Vec3& table_normal
   o.candidates = {q1.size(), q2.size()};
 
   // 9. Ranking with equation (1).
-  const Ranking ranking = rank_pairs(q1, q2, gamma, {s.w1, s.w2, s.max_amplitude_m, std::size_t(s.top_k)});
+  RankingOptions options;
+  options.w1 = s.w1, options.w2 = s.w2, options.max_amplitude_m = s.max_amplitude_m;
+  options.top_k = std::size_t(s.top_k);
+  options.original_filters = s.original_filters;
+  options.centroid = o.axis.centroid, options.p1 = p1, options.p2 = p2;
+  const Ranking ranking = rank_pairs(q1, q2, gamma, options);
   o.pairs_evaluated = ranking.evaluated;
   o.pairs_too_wide = ranking.too_wide;
   for (const RankedPair& p : ranking.best) o.grasps.push_back(make_grasp(q1[p.first], q2[p.second], p.score, false));
@@ -127,7 +135,9 @@ ObjectResult grasp_object(const std::vector<Vec3>& raw, const Vec3& table_normal
   PairScore score = score_pair(c1, c2, gamma, AreaScale::of(q1, gamma), AreaScale::of(q2, gamma), s.w1, s.w2);
   o.grasps.push_back(make_grasp(c1, c2, score, true));
   return finish(ObjectStatus::no_valid_pair,
-                "no pair of candidates had normals on both contacts; the grasp is the initial points p1, p2");
+                std::string(ranking.filtered > 0 ? "every pair failed the original implementation's filters"
+                                                 : "no pair had a normal at both contacts") +
+                    "; the grasp is the initial points p1, p2");
 }
 
 SceneResult compute_grasps(const Cloud& cloud, const CameraFrame& frame, const Settings& s) {
@@ -153,17 +163,20 @@ SceneResult compute_grasps(const Cloud& cloud, const CameraFrame& frame, const S
   const std::vector<std::uint32_t> cropped = crop(pts, s.crop);
   out.cropped_points = cropped.size();
   out.times.crop_ms = ms_since(t);
-  if (out.finite_points == 0) out.warnings.push_back("the cloud has no finite point");
-  else if (cropped.empty()) out.warnings.push_back("no point lies inside the crop box; are the coordinates in metres?");
+  if (out.finite_points == 0)
+    out.warnings.push_back("the cloud has no finite point");
+  else if (cropped.empty())
+    out.warnings.push_back("no point lies inside the crop box; are the coordinates in metres?");
 
   // 2. Table plane, and the points above it.
   t = Clock::now();
   std::vector<std::uint32_t> above;
-  out.table_normal = Vec3(float(s.table.fallback_normal[0]), float(s.table.fallback_normal[1]),
-                          float(s.table.fallback_normal[2])).normalized();
+  out.table_normal =
+      Vec3(float(s.table.fallback_normal[0]), float(s.table.fallback_normal[1]), float(s.table.fallback_normal[2]))
+          .normalized();
   if (frame.up_camera) out.table_normal = frame.up_camera->normalized();
   if (s.table.enabled && !cropped.empty()) {
-    out.table = find_table(pts, cropped, s.table);
+    out.table = find_table(pts, cropped, s.table, frame.up_camera);
     if (out.table.found) {
       out.table_source = "ransac";
       out.table_normal = out.table.plane.normal;

@@ -44,8 +44,12 @@ double scale01(double v, double lo, double hi) {
 }
 }  // namespace
 
-double AreaScale::dist(double d) const { return scale01(d, dist_min, dist_max); }
-double AreaScale::curv(double c) const { return scale01(c, curv_min, curv_max); }
+double AreaScale::dist(double d) const {
+  return scale01(d, dist_min, dist_max);
+}
+double AreaScale::curv(double c) const {
+  return scale01(c, curv_min, curv_max);
+}
 
 PairScore score_pair(const Candidate& q1, const Candidate& q2, const Plane& gamma, const AreaScale& s1,
                      const AreaScale& s2, double w1, double w2) {
@@ -62,9 +66,17 @@ Ranking rank_pairs(const std::vector<Candidate>& q1, const std::vector<Candidate
   Ranking r;
   const AreaScale s1 = AreaScale::of(q1, gamma), s2 = AreaScale::of(q2, gamma);
   double narrowest = std::numeric_limits<double>::infinity();
+  const float initial_width = (o.p2 - o.p1).norm();
+  const float min_centroid1 = (o.p1 - o.centroid).norm(), min_centroid2 = (o.p2 - o.centroid).norm();
   for (std::uint32_t i = 0; i < q1.size(); ++i) {
+    const Vec3& a = q1[i].point;
+    if (o.original_filters && ((a - o.centroid).norm() < min_centroid1 || (a - o.p2).norm() < initial_width)) {
+      r.filtered += q2.size();
+      continue;
+    }
     for (std::uint32_t j = 0; j < q2.size(); ++j) {
-      const double width = double((q2[j].point - q1[i].point).norm());
+      const Vec3& b = q2[j].point;
+      const double width = double((b - a).norm());
       if (!q1[i].surface.valid || !q2[j].surface.valid || !(width > 1e-9)) {
         ++r.unusable;
         continue;
@@ -74,11 +86,20 @@ Ranking rank_pairs(const std::vector<Candidate>& q1, const std::vector<Candidate
         ++r.too_wide;
         continue;
       }
-      ++r.evaluated;
+      if (o.original_filters && ((b - o.centroid).norm() < 0.98f * min_centroid2 || width < 0.98 * initial_width ||
+                                 (b - o.p1).norm() < 0.98f * initial_width)) {
+        ++r.filtered;
+        continue;
+      }
       RankedPair p{i, j, width, score_pair(q1[i], q2[j], gamma, s1, s2, o.w1, o.w2)};
+      if (o.original_filters && (p.score.r1 < 1.0 || p.score.r2 < 1.0)) {
+        ++r.filtered;
+        continue;
+      }
+      ++r.evaluated;
       // Insert after every pair ranked at least as high: ties keep the first found.
-      auto pos = std::find_if(r.best.begin(), r.best.end(),
-                              [&](const RankedPair& b) { return b.score.rank < p.score.rank; });
+      auto pos =
+          std::find_if(r.best.begin(), r.best.end(), [&](const RankedPair& b) { return b.score.rank < p.score.rank; });
       if (std::size_t(pos - r.best.begin()) >= o.top_k) continue;
       r.best.insert(pos, p);
       if (r.best.size() > o.top_k) r.best.pop_back();

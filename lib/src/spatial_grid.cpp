@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-#include <queue>
 
 namespace geograsp::detail {
 namespace {
@@ -63,11 +62,6 @@ SpatialGrid::SpatialGrid(const std::vector<Vec3>& points, const std::vector<std:
     while (table_[s] >= 0) s = (s + 1) & mask_;
     table_[s] = std::int32_t(c);
   }
-  if (!coords_.empty()) {
-    lo_ = hi_ = coords_[0];
-    for (const auto& c : coords_)
-      for (int a = 0; a < 3; ++a) lo_[a] = std::min(lo_[a], c[a]), hi_[a] = std::max(hi_[a], c[a]);
-  }
 }
 
 std::int64_t SpatialGrid::find(const Coords& c) const {
@@ -77,45 +71,6 @@ std::int64_t SpatialGrid::find(const Coords& c) const {
     const std::int32_t cell = table_[s];
     if (cell < 0) return -1;
     if (coords_[cell] == c) return cell;
-  }
-}
-
-void SpatialGrid::nearest(const Vec3& q, std::size_t k, std::vector<std::pair<float, std::uint32_t>>& out) const {
-  out.clear();
-  if (k == 0 || members_.empty()) return;
-  const Coords c = coords_of(q);
-  std::int32_t max_ring = 0;
-  for (int a = 0; a < 3; ++a) max_ring = std::max({max_ring, std::abs(c[a] - lo_[a]), std::abs(hi_[a] - c[a])});
-
-  // Max-heap of the best k so far, ordered by (distance, member).
-  std::priority_queue<std::pair<float, std::uint32_t>> best;
-  auto visit = [&](const Coords& cc) {
-    const std::int64_t cell = find(cc);
-    if (cell < 0) return;
-    for (std::uint32_t s = start_[cell]; s < start_[cell + 1]; ++s) {
-      const std::pair<float, std::uint32_t> cand{(points_[s] - q).squaredNorm(), members_[s]};
-      if (best.size() < k) {
-        best.push(cand);
-      } else if (cand < best.top()) {
-        best.pop();
-        best.push(cand);
-      }
-    }
-  };
-  for (std::int32_t r = 0; r <= max_ring; ++r) {
-    for (std::int32_t dx = -r; dx <= r; ++dx)
-      for (std::int32_t dy = -r; dy <= r; ++dy) {
-        const bool edge = std::abs(dx) == r || std::abs(dy) == r;
-        for (std::int32_t dz = -r; dz <= r; dz += (edge ? 1 : std::max(1, 2 * r))) visit({c[0] + dx, c[1] + dy, c[2] + dz});
-      }
-    // Points outside the visited block are at least r cells away.
-    const float reach = float(r) * cell_;
-    if (best.size() == k && best.top().first <= reach * reach) break;
-  }
-  out.resize(best.size());
-  for (std::size_t i = out.size(); i-- > 0;) {
-    out[i] = best.top();
-    best.pop();
   }
 }
 

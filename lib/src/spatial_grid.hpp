@@ -31,20 +31,15 @@ class SpatialGrid {
   std::int64_t find(const Coords& c) const;
   Coords coords_of(const Vec3& p) const;
 
-  /// The k nearest members of q as (squared distance, member), nearest first,
-  /// ties broken by member. Fewer when the grid holds fewer than k.
-  void nearest(const Vec3& q, std::size_t k, std::vector<std::pair<float, std::uint32_t>>& out) const;
-
  private:
   float cell_;
   float inv_cell_;
-  std::vector<Coords> coords_;         // one per occupied cell, in key order
-  std::vector<std::uint32_t> start_;   // cell c holds slots [start_[c], start_[c+1])
-  std::vector<std::uint32_t> members_; // member of each slot
-  std::vector<Vec3> points_;           // coordinates of each slot
-  std::vector<std::int32_t> table_;    // open-addressing hash of cell coordinates -> cell, -1 empty
+  std::vector<Coords> coords_;          // one per occupied cell, in key order
+  std::vector<std::uint32_t> start_;    // cell c holds slots [start_[c], start_[c+1])
+  std::vector<std::uint32_t> members_;  // member of each slot
+  std::vector<Vec3> points_;            // coordinates of each slot
+  std::vector<std::int32_t> table_;     // open-addressing hash of cell coordinates -> cell, -1 empty
   std::uint64_t mask_ = 0;
-  Coords lo_{}, hi_{};                 // bounds of the occupied cells
 
   std::size_t slot_of(std::uint64_t key) const;
 };

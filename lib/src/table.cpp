@@ -46,7 +46,7 @@ void face_camera(Plane& plane) {
 }  // namespace
 
 TableFit find_table(const std::vector<Vec3>& points, const std::vector<std::uint32_t>& candidates,
-                    const TableSettings& s) {
+                    const TableSettings& s, const std::optional<Vec3>& up) {
   TableFit fit;
   const std::size_t n = candidates.size();
   if (n < 3) {
@@ -116,9 +116,15 @@ TableFit find_table(const std::vector<Vec3>& points, const std::vector<std::uint
   }
 
   const double share = double(fit.inliers.size()) / double(n);
+  // Tilt: from up when it is known, else from the camera's Y-Z plane.
+  const double tilt = up ? std::acos(std::clamp(double(best.normal.dot(up->normalized())), -1.0, 1.0))
+                         : std::asin(std::clamp(double(std::abs(best.normal.x())), 0.0, 1.0));
   if (share < s.min_inlier_fraction) {
     fit.reason = "the largest plane holds " + std::to_string(int(std::lround(share * 100))) +
                  "% of the points, fewer than table.min_inlier_fraction";
+  } else if (tilt > s.max_tilt_rad) {
+    fit.reason = "the largest plane is tilted " + std::to_string(int(std::lround(tilt * 180.0 / M_PI))) +
+                 " degrees from up: a wall or a face of an object, not a table";
   } else if (double(fit.below) > s.max_below_fraction * double(n)) {
     fit.reason = "the largest plane has " + std::to_string(int(std::lround(100.0 * double(fit.below) / double(n)))) +
                  "% of the points behind it: a face of an object, not a table";

@@ -39,6 +39,8 @@ struct LoadedCloud {
   std::vector<std::string> fields;  ///< field / property names, in file order
 };
 
-inline bool is_finite(const Vec3& p) { return std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z()); }
+inline bool is_finite(const Vec3& p) {
+  return std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z());
+}
 
 }  // namespace geograsp

@@ -13,8 +13,8 @@ namespace geograsp {
 
 struct CameraFrame {
   Eigen::Isometry3d T_camera_cloud = Eigen::Isometry3d::Identity();  ///< maps cloud coordinates into the camera frame
-  std::string source;   ///< "camera", "viewpoint", "viewpoint_ignored", "zup"
-  std::string warning;  ///< non-empty when the file's own frame information was overruled
+  std::string source;             ///< "camera", "viewpoint", "viewpoint_ignored", "zup"
+  std::string warning;            ///< non-empty when the file's own frame information was overruled
   std::optional<Vec3> up_camera;  ///< the z-up frame's +z in camera coordinates (input.frame = zup)
 };
 

@@ -29,7 +29,7 @@ const char* to_string(GraspRule rule);
 struct InitialPoints {
   GraspRule rule = GraspRule::standing_or_along_z;
   bool top_view = false;
-  Vec3 direction = Vec3::UnitX();  ///< the camera axis along which p1 (minimum) and p2 (maximum) are taken
+  Vec3 direction = Vec3::UnitX();       ///< the camera axis along which p1 (minimum) and p2 (maximum) are taken
   std::uint32_t first = 0, second = 0;  ///< positions of p1, p2 in the object cloud
 };
 

@@ -18,10 +18,10 @@ struct OrientedBox {
 
 struct ObjectAxis {
   Vec3 centroid = Vec3::Zero();
-  Vec3 axis = Vec3::UnitX();                   ///< v, unit length, sign by the rule below
+  Vec3 axis = Vec3::UnitX();                              ///< v, unit length, sign by the rule below
   Eigen::Vector3d eigenvalues = Eigen::Vector3d::Zero();  ///< of the covariance, descending (m^2)
   OrientedBox box;
-  bool degenerate = false;                     ///< no spread along any direction (all points equal)
+  bool degenerate = false;  ///< no spread along any direction (all points equal)
 };
 
 /// PCA of the object's points. The sign of v is fixed so that output is stable:

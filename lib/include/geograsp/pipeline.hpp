@@ -28,8 +28,8 @@ enum class ObjectStatus {
 const char* to_string(ObjectStatus status);
 
 struct Grasp {
-  std::array<Vec3, 2> contacts{};  ///< q1 (thumb side: minimum along the rule's axis), q2
-  std::array<Vec3, 2> normals{};   ///< unit, towards the camera; zero when unknown
+  std::array<Vec3, 2> contacts{};      ///< q1 (thumb side: minimum along the rule's axis), q2
+  std::array<Vec3, 2> normals{};       ///< unit, towards the camera; zero when unknown
   std::array<double, 2> curvatures{};  ///< Pauly curvature, unscaled
   double width_m = 0.0;
   PairScore score;
@@ -41,7 +41,7 @@ struct ObjectResult {
   std::vector<std::uint32_t> indices;  ///< input-cloud indices of the cluster
   std::size_t filtered_points = 0;     ///< after outlier removal
   ObjectAxis axis;
-  double distance_to_camera_m = 0.0;   ///< of the centroid
+  double distance_to_camera_m = 0.0;  ///< of the centroid
   InitialPoints initial;
   bool has_initial = false;
   std::array<Vec3, 2> initial_points{};
@@ -63,12 +63,12 @@ struct StageTimes {
 struct SceneResult {
   CameraFrame frame;
   std::size_t points = 0, finite_points = 0, cropped_points = 0;
-  std::string table_source;  ///< "ransac", "fallback" (no table found) or "disabled"
-  TableFit table;            ///< the RANSAC result (when run)
+  std::string table_source;            ///< "ransac", "fallback" (no table found) or "disabled"
+  TableFit table;                      ///< the RANSAC result (when run)
   Vec3 table_normal = Vec3(0, -1, 0);  ///< camera frame, towards the camera: the one the rules used
   std::vector<ObjectResult> objects;
-  std::vector<int> pick_order;          ///< ids of objects with a grasp, nearest the camera first
-  std::vector<std::uint32_t> labels;    ///< per input point: 0 none/removed, 1 table, 2 + k object k
+  std::vector<int> pick_order;        ///< ids of objects with a grasp, nearest the camera first
+  std::vector<std::uint32_t> labels;  ///< per input point: 0 none/removed, 1 table, 2 + k object k
   StageTimes times;
   std::vector<std::string> warnings;
 };

@@ -46,6 +46,13 @@ struct RankingOptions {
   double w2 = 1.0;
   double max_amplitude_m = 0.177;  ///< grasperMaxAmplitude
   std::size_t top_k = 1;
+  /// The original implementation's extra filters, which the paper does not
+  /// describe: candidates no nearer the centroid than their area's initial
+  /// point, pairs no narrower than the initial points (2% slack on the second
+  /// contact), and r1 >= 1 and r2 >= 1.
+  bool original_filters = false;
+  Vec3 centroid = Vec3::Zero();
+  Vec3 p1 = Vec3::Zero(), p2 = Vec3::Zero();  ///< the initial points
 };
 
 struct Ranking {
@@ -53,6 +60,7 @@ struct Ranking {
   std::size_t evaluated = 0;     ///< pairs scored
   std::size_t too_wide = 0;      ///< pairs discarded for width > max amplitude
   std::size_t unusable = 0;      ///< pairs with a contact without a normal, or coincident contacts
+  std::size_t filtered = 0;      ///< pairs removed by the original implementation's filters
   double narrowest_m = 0.0;      ///< smallest width among the pairs considered
 };
 

@@ -40,8 +40,9 @@ struct TableSettings {
   double probability = 0.999;
   std::int64_t sample_points = 20000;  ///< points that score each hypothesis
   std::int64_t seed = 12345;
-  double min_inlier_fraction = 0.05;    ///< of the cropped points
-  double max_below_fraction = 0.25;     ///< more points beneath the plane: an object face, not a table
+  double min_inlier_fraction = 0.05;  ///< of the cropped points
+  double max_below_fraction = 0.25;   ///< more points beneath the plane: an object face, not a table
+  double max_tilt_rad = 0.7854;       ///< largest angle between the plane normal and "up"
   std::array<double, 3> fallback_normal = {0.0, -1.0, 0.0};  ///< camera frame, used without a table
 };
 
@@ -54,20 +55,21 @@ struct ClusterSettings {
 
 /// Stages 4-9: one object.
 struct GraspSettings {
-  std::int64_t outlier_neighbours = 50;   ///< statistical outlier removal: k
-  double outlier_stddev = 1.0;            ///< statistical outlier removal: std-dev multiplier
-  std::int64_t min_object_points = 10;    ///< fewer after filtering: too_few_points
+  std::int64_t outlier_neighbours = 50;  ///< statistical outlier removal: k
+  double outlier_stddev = 1.0;           ///< statistical outlier removal: std-dev multiplier
+  std::int64_t min_object_points = 10;   ///< fewer after filtering: too_few_points
   double cutting_plane_distance_m = 0.007;
-  double top_view_cos = 0.9;              ///< |cos(table normal, Z_C)| above this: top view
-  double fingertip_width_m = 0.025;
-  double area_radius_factor = 2.0;        ///< r = factor * fingertip width
-  double area_shrink = 0.9;               ///< r = shrink * w_obj / 2 when w_obj <= 2r
-  double voxel_factor = 0.5;              ///< voxel leaf = factor * fingertip width
-  double normal_radius_m = 0.015;
-  double max_amplitude_m = 0.177;         ///< grasperMaxAmplitude
+  double top_view_cos = 0.9;  ///< |cos(table normal, Z_C)| above this: top view
+  double fingertip_width_m = 0.030;
+  double area_radius_factor = 2.0;  ///< r = factor * fingertip width
+  double area_shrink = 0.9;         ///< r = shrink * w_obj / 2 when w_obj <= 2r
+  double voxel_factor = 0.5;        ///< voxel leaf = factor * fingertip width
+  double normal_radius_m = 0.03;
+  double max_amplitude_m = 0.177;  ///< grasperMaxAmplitude
   double w1 = 1.5;
   double w2 = 1.0;
   std::int64_t top_k = 1;
+  bool original_filters = false;  ///< the original code's extra candidate filters (not in the paper)
 };
 
 struct OutputSettings {
@@ -100,16 +102,25 @@ void for_each_param(S& s, F&& f) {
   f("input.max_points", s.input.max_points,
     ParamSpec{"points", "Clouds with more points are refused before any allocation.", 1, 1e9});
   f("input.viewpoint", s.input.viewpoint,
-    ParamSpec{"", "PCD VIEWPOINT: honour maps points into the sensor frame; ignore leaves them; auto honours it "
-                  "unless it puts the cloud behind the sensor.",
-              -kInf, kInf, false, {"auto", "honour", "ignore"}});
+    ParamSpec{"",
+              "PCD VIEWPOINT: honour maps points into the sensor frame; ignore leaves them; auto honours it "
+              "unless it puts the cloud behind the sensor.",
+              -kInf,
+              kInf,
+              false,
+              {"auto", "honour", "ignore"}});
   f("input.frame", s.input.frame,
-    ParamSpec{"", "camera: points are in the camera frame (x right, y down, z forward); zup: points are in a "
-                  "z-up robot/table frame and input.T_zup_camera gives the camera pose in it.",
-              -kInf, kInf, false, {"camera", "zup"}});
+    ParamSpec{"",
+              "camera: points are in the camera frame (x right, y down, z forward); zup: points are in a "
+              "z-up robot/table frame and input.T_zup_camera gives the camera pose in it.",
+              -kInf,
+              kInf,
+              false,
+              {"camera", "zup"}});
   f("input.T_zup_camera", s.input.T_zup_camera,
-    ParamSpec{"m", "Camera pose in the z-up frame (row-major 4x4, maps camera coordinates into the z-up frame); "
-                   "used when input.frame is zup."});
+    ParamSpec{"m",
+              "Camera pose in the z-up frame (row-major 4x4, maps camera coordinates into the z-up frame); "
+              "used when input.frame is zup."});
   f("crop.min_x_m", s.crop.min_x_m, ParamSpec{"m", "Points with x below this (camera frame) are dropped."});
   f("crop.max_x_m", s.crop.max_x_m, ParamSpec{"m", "Points with x above this are dropped."});
   f("crop.min_y_m", s.crop.min_y_m, ParamSpec{"m", "Points with y below this are dropped."});
@@ -126,31 +137,43 @@ void for_each_param(S& s, F&& f) {
   f("table.probability", s.table.probability,
     ParamSpec{"", "RANSAC stops once an all-inlier sample has been drawn with this probability.", 0, 1, true});
   f("table.sample_points", s.table.sample_points,
-    ParamSpec{"points", "Hypotheses are scored on this many points drawn once with the seed; the winner is refined "
-                        "on all points.",
+    ParamSpec{"points",
+              "Hypotheses are scored on this many points drawn once with the seed; the winner is refined "
+              "on all points.",
               3, 1e9});
-  f("table.seed", s.table.seed, ParamSpec{"", "Seed of the RANSAC sampler (fixed: same input, same plane).", 0, 4294967295.0});
+  f("table.seed", s.table.seed,
+    ParamSpec{"", "Seed of the RANSAC sampler (fixed: same input, same plane).", 0, 4294967295.0});
   f("table.min_inlier_fraction", s.table.min_inlier_fraction,
     ParamSpec{"", "A plane holding a smaller share of the cropped points is not a table.", 0, 1});
   f("table.max_below_fraction", s.table.max_below_fraction,
-    ParamSpec{"", "A plane with a larger share of the cropped points beneath it (away from the camera) is a face of "
-                  "an isolated object, not a table.",
+    ParamSpec{"",
+              "A plane with a larger share of the cropped points beneath it (away from the camera) is a face of "
+              "an isolated object, not a table.",
               0, 1});
+  f("table.max_tilt_rad", s.table.max_tilt_rad,
+    ParamSpec{"rad",
+              "A plane tilted more than this from up is a wall or an object face, not a table. Up is the z-up "
+              "frame's +z (input.frame = zup); for camera-frame clouds, the tilt is measured from the camera's "
+              "Y-Z plane (a camera without roll, looking at the table from the side or from above).",
+              0, 1.5708});
   f("table.fallback_normal", s.table.fallback_normal,
-    ParamSpec{"", "Table normal (camera frame, towards the camera) when no table is used or found; the paper's "
-                  "Y_C parallel to the table normal."});
+    ParamSpec{"",
+              "Table normal (camera frame, towards the camera) when no table is used or found; the paper's "
+              "Y_C parallel to the table normal."});
   f("cluster.tolerance_m", s.cluster.tolerance_m,
     ParamSpec{"m", "Euclidean clustering: points closer than this join one object.", 0, 1, true});
   f("cluster.min_points", s.cluster.min_points, ParamSpec{"points", "Smaller clusters are not objects.", 1, 1e9});
   f("cluster.max_points", s.cluster.max_points, ParamSpec{"points", "Larger clusters are not objects.", 1, 1e9});
   f("grasp.outlier_neighbours", s.grasp.outlier_neighbours,
-    ParamSpec{"points", "Statistical outlier removal: neighbours in each point's mean distance; 0 disables it.", 0, 1000});
+    ParamSpec{"points", "Statistical outlier removal: neighbours in each point's mean distance; 0 disables it.", 0,
+              1000});
   f("grasp.outlier_stddev", s.grasp.outlier_stddev,
     ParamSpec{"", "Statistical outlier removal: points farther than mean + this x std-dev are dropped.", 0, 100, true});
   f("grasp.min_object_points", s.grasp.min_object_points,
     ParamSpec{"points", "Objects with fewer points after outlier removal get status too_few_points.", 3, 1e9});
   f("grasp.cutting_plane_distance_m", s.grasp.cutting_plane_distance_m,
-    ParamSpec{"m", "Cutting cloud D: object points within this distance of the cutting plane (paper: 7 mm).", 0, 1, true});
+    ParamSpec{"m", "Cutting cloud D: object points within this distance of the cutting plane (paper: 7 mm).", 0, 1,
+              true});
   f("grasp.top_view_cos", s.grasp.top_view_cos,
     ParamSpec{"", "Top view when |cos| of the angle between table normal and optical axis exceeds this.", 0, 1});
   f("grasp.fingertip_width_m", s.grasp.fingertip_width_m,
@@ -165,9 +188,15 @@ void for_each_param(S& s, F&& f) {
     ParamSpec{"m", "Neighbourhood radius of normals and curvature (Pauly) at each candidate contact.", 0, 1, true});
   f("grasp.max_amplitude_m", s.grasp.max_amplitude_m,
     ParamSpec{"m", "grasperMaxAmplitude: contact pairs farther apart are discarded.", 0, 10, true});
-  f("grasp.w1", s.grasp.w1, ParamSpec{"", "Weight of r1 (distance to the cutting plane, perpendicularity).", 0, 1000, true});
+  f("grasp.w1", s.grasp.w1,
+    ParamSpec{"", "Weight of r1 (distance to the cutting plane, perpendicularity).", 0, 1000, true});
   f("grasp.w2", s.grasp.w2, ParamSpec{"", "Weight of r2 (curvature, antipodality).", 0, 1000, true});
   f("grasp.top_k", s.grasp.top_k, ParamSpec{"", "Grasps kept per object, best first.", 1, 10000});
+  f("grasp.original_filters", s.grasp.original_filters,
+    ParamSpec{"",
+              "Apply the original implementation's filters, which the paper does not describe: candidates no "
+              "nearer the centroid than their initial point, pairs no narrower than the initial points, r1 >= 1 "
+              "and r2 >= 1 (see README, differences)."});
   f("output.timings", s.output.timings,
     ParamSpec{"", "Write per-stage timings; off gives byte-identical output for the same input."});
 }

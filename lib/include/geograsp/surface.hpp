@@ -11,7 +11,7 @@
 namespace geograsp {
 
 struct SurfacePoint {
-  bool valid = false;   ///< at least 3 neighbours spanning a plane
+  bool valid = false;          ///< at least 3 neighbours spanning a plane
   Vec3 normal = Vec3::Zero();  ///< unit, pointing towards the viewpoint
   float curvature = 0.0f;      ///< lambda0 / (lambda0 + lambda1 + lambda2), in [0, 1/3]
   std::uint32_t neighbours = 0;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,18 +13,19 @@
 namespace geograsp {
 
 struct TableFit {
-  bool found = false;      ///< a plane that passes as a table
-  Plane plane;             ///< the best plane (also when rejected), normal towards the camera
+  bool found = false;                  ///< a plane that passes as a table
+  Plane plane;                         ///< the best plane (also when rejected), normal towards the camera
   std::vector<std::uint32_t> inliers;  ///< cloud indices within the distance threshold
-  std::size_t below = 0;   ///< candidates farther than the threshold beneath the plane
-  std::size_t above = 0;   ///< candidates farther than the threshold above it
+  std::size_t below = 0;               ///< candidates farther than the threshold beneath the plane
+  std::size_t above = 0;               ///< candidates farther than the threshold above it
   std::size_t iterations = 0;
-  std::string reason;      ///< why no table, when !found
+  std::string reason;  ///< why no table, when !found
 };
 
 /// RANSAC over points[candidates] (camera frame). Deterministic for a given seed.
+/// `up` (camera frame), when known, is the direction the table normal must be near.
 TableFit find_table(const std::vector<Vec3>& points, const std::vector<std::uint32_t>& candidates,
-                    const TableSettings& settings);
+                    const TableSettings& settings, const std::optional<Vec3>& up = std::nullopt);
 
 /// Candidates more than `min_height_m` above the plane (on the camera's side).
 std::vector<std::uint32_t> above_plane(const std::vector<Vec3>& points, const std::vector<std::uint32_t>& candidates,

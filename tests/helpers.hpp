@@ -1,0 +1,78 @@
+// Shared fixtures of the test suite.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <string>
+
+#include "geograsp/config.hpp"
+#include "geograsp/frames.hpp"
+#include "geograsp/io.hpp"
+#include "geograsp/pipeline.hpp"
+#include "geograsp/synth/raycast.hpp"
+
+namespace test {
+
+inline std::string source_path(const std::string& relative) {
+  return std::string(GEOGRASP_SOURCE_DIR) + "/" + relative;
+}
+inline std::string sample(const std::string& name) {
+  return source_path("data/samples/real/" + name);
+}
+
+/// Runs the whole method on a file with optional overrides.
+struct Run {
+  geograsp::LoadedCloud loaded;
+  geograsp::Settings settings;
+  geograsp::SceneResult result;
+};
+inline Run run_file(const std::string& path, const std::vector<std::string>& overrides = {},
+                    const std::string& config = "") {
+  Run r;
+  if (!config.empty()) geograsp::apply_config_file(r.settings, source_path(config));
+  for (const auto& o : overrides) geograsp::apply_override(r.settings, o);
+  r.loaded = geograsp::read_cloud(path, {r.settings.input.max_points});
+  r.result = geograsp::compute_grasps(r.loaded.cloud, geograsp::camera_frame(r.loaded, r.settings.input), r.settings);
+  return r;
+}
+
+inline double angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::acos(std::min(1.0, std::abs(a.normalized().dot(b.normalized())))) * 180.0 / M_PI;
+}
+
+/// A tabletop scene seen by a camera beside the table, `elevation_rad` above
+/// the table plane, 0.75 m from the object: the paper's set-up (Figure 1).
+inline geograsp::synth::Camera side_camera(double elevation_rad = 0.5) {
+  geograsp::synth::Camera cam;
+  cam.T_world_camera = geograsp::synth::look_at(
+      {0, -0.75 * std::cos(elevation_rad), 0.05 + 0.75 * std::sin(elevation_rad)}, {0, 0, 0.05});
+  return cam;
+}
+
+/// A shape resting on the table z = 0 at the origin, rotated by yaw about the
+/// table normal after `tilt` (rotation about world x).
+inline geograsp::synth::Shape resting(geograsp::synth::ShapeKind kind, const Eigen::Vector3d& size, double tilt_rad,
+                                      double yaw_rad) {
+  geograsp::synth::Shape s;
+  s.kind = kind;
+  s.size_m = size;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() =
+      (Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(tilt_rad, Eigen::Vector3d::UnitX()))
+          .toRotationMatrix();
+  double lowest = 0;
+  if (kind == geograsp::synth::ShapeKind::ellipsoid) {
+    lowest = -size.z() / 2;  // upright ellipsoids only
+  } else {
+    for (int i = 0; i < 8; ++i) {
+      const Eigen::Vector3d c((i & 1 ? 0.5 : -0.5) * size.x(), (i & 2 ? 0.5 : -0.5) * size.y(),
+                              (i & 4 ? 0.5 : -0.5) * size.z());
+      lowest = std::min(lowest, (T.linear() * c).z());
+    }
+  }
+  T.translation() = Eigen::Vector3d(0, 0, -lowest);
+  s.T_world_shape = T;
+  return s;
+}
+
+}  // namespace test

@@ -1,0 +1,147 @@
+// geograsp-cli end to end: exit codes, one-line errors, files written.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "helpers.hpp"
+
+namespace {
+
+struct Result {
+  int status = -1;
+  std::string out, err;
+};
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+struct Sandbox {
+  std::string dir;
+  Sandbox() {
+    char tmpl[] = "/tmp/geograsp-cli-XXXXXX";
+    dir = mkdtemp(tmpl);
+  }
+  ~Sandbox() { std::system(("rm -rf " + dir).c_str()); }
+  std::string file(const std::string& name) const { return dir + "/" + name; }
+  void write(const std::string& name, const std::string& bytes) const {
+    std::ofstream(file(name), std::ios::binary) << bytes;
+  }
+  Result cli(const std::string& args) const {
+    const std::string cmd = std::string(GEOGRASP_CLI) + " " + args + " > " + file("stdout") + " 2> " + file("stderr");
+    const int raw = std::system(cmd.c_str());
+    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(file("stdout")), slurp(file("stderr"))};
+  }
+};
+
+std::size_t lines(const std::string& s) {
+  return std::size_t(std::count(s.begin(), s.end(), '\n'));
+}
+
+}  // namespace
+
+TEST_CASE("cli: a real scene to JSON on stdout", "[cli]") {
+  Sandbox box;
+  const Result r = box.cli("grasp " + test::sample("osd_learn0.pcd"));
+  CHECK(r.status == 0);
+  const auto doc = nlohmann::json::parse(r.out);
+  CHECK(doc["schema"] == "geograsp/1");
+  CHECK(doc["objects"].size() == 2);
+  CHECK(doc["pick_order"].size() == 2);
+  CHECK(doc["timings_ms"]["total"].get<double>() > 0);
+  CHECK(r.err.find("2 objects") != std::string::npos);
+}
+
+TEST_CASE("cli: -o, --labels-out, several clouds, table format", "[cli]") {
+  Sandbox box;
+  Result r = box.cli("grasp " + test::sample("osd_learn0.pcd") + " " + test::sample("milk.pcd") + " -o " +
+                     box.file("out.json") + " --labels-out " + box.file("{name}.labels.pcd") + " -q");
+  CHECK(r.status == 0);
+  CHECK(r.out.empty());
+  CHECK(r.err.empty());  // -q
+  const auto doc = nlohmann::json::parse(slurp(box.file("out.json")));
+  REQUIRE(doc["clouds"].size() == 2);
+  CHECK(doc["clouds"][1]["input"]["path"] == test::sample("milk.pcd"));
+  const geograsp::LoadedCloud labels = geograsp::read_cloud(box.file("osd_learn0.labels.pcd"));
+  CHECK(labels.cloud.organized());
+  CHECK(std::count(labels.cloud.labels.begin(), labels.cloud.labels.end(), 2u) ==
+        doc["clouds"][0]["objects"][0]["points"].get<long>());
+  CHECK(geograsp::read_cloud(box.file("milk.labels.pcd")).cloud.size() == 13704);
+
+  r = box.cli("grasp " + test::sample("osd_learn0.pcd") + " --format table");
+  CHECK(r.status == 0);
+  CHECK(r.out.find("status") != std::string::npos);
+  CHECK(lines(r.out) == 4);  // title, header, two objects
+
+  r = box.cli("grasp " + test::sample("osd_learn0.pcd") + " " + test::sample("milk.pcd") + " --labels-out x.pcd");
+  CHECK(r.status == 2);
+  CHECK(r.err.find("{name}") != std::string::npos);
+}
+
+TEST_CASE("cli: a bad file in a list: one line, exit 1, the others still reported", "[cli][bad-input]") {
+  Sandbox box;
+  box.write("bad.pcd",
+            "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1000000000\nHEIGHT 1\n"
+            "POINTS 1000000000\nDATA binary\n" +
+                std::string(1000, 'x'));
+  const Result r =
+      box.cli("grasp " + test::sample("milk.pcd") + " " + box.file("bad.pcd") + " " + test::sample("osd_learn0.pcd"));
+  CHECK(r.status == 1);
+  CHECK(r.err.find("error: " + box.file("bad.pcd") + ": PCD header: WIDTH x HEIGHT") != std::string::npos);
+  const auto doc = nlohmann::json::parse(r.out);
+  REQUIRE(doc["clouds"].size() == 3);
+  CHECK(doc["clouds"][0]["objects"].size() == 1);
+  CHECK(doc["clouds"][1]["error"].get<std::string>().find("exceeds the limit") != std::string::npos);
+  CHECK(doc["clouds"][2]["objects"].size() == 2);
+}
+
+TEST_CASE("cli: every kind of bad input fails fast with a clear message", "[cli][bad-input]") {
+  Sandbox box;
+  box.write("empty.pcd", "");
+  box.write("noise.ply", "ply\nformat ascii 1.0\nelement vertex 3\nend_header\n");
+  box.write("nan.pcd",
+            "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n"
+            "nan nan nan\nnan nan nan\n");
+  box.write("one.pcd",
+            "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n"
+            "0 0 1\n");
+  struct Expect {
+    std::string args;
+    int status;
+    std::string message;
+  };
+  const std::vector<Expect> cases = {
+      {"grasp " + box.file("missing.pcd"), 1, "missing.pcd: No such file or directory"},
+      {"grasp " + box.dir, 1, "is a directory"},
+      {"grasp " + box.file("empty.pcd"), 1, "empty.pcd: empty file"},
+      {"grasp " + box.file("noise.ply"), 1, "no x, y, z properties"},
+      {"grasp " + box.file("nan.pcd"), 3, "no finite point"},
+      {"grasp " + box.file("one.pcd"), 3, "too_few_points"},
+      {"grasp --set grasp.w1=0 " + test::sample("milk.pcd"), 1, "grasp.w1: must be > 0"},
+      {"grasp " + test::sample("milk.pcd") + " --set grasp.bogus=1", 1, "unknown key 'grasp.bogus'"},
+      {"grasp " + test::sample("milk.pcd") + " -c " + box.file("missing.json"), 1, "missing.json"},
+      {"grasp " + test::sample("milk.pcd") + " --frobnicate", 2, "frobnicate"},
+      {"grasp", 2, "CLOUD"},
+      {"grasp " + test::sample("milk.pcd") + " -o /nonexistent-dir/out.json", 1, "/nonexistent-dir/out.json"},
+  };
+  for (const Expect& e : cases) {
+    INFO(e.args);
+    const Result r = box.cli(e.args);
+    CHECK(r.status == e.status);
+    CHECK(r.err.find(e.message) != std::string::npos);
+    INFO(r.err);
+  }
+}
+
+TEST_CASE("cli: same input, same bytes out", "[cli][determinism]") {
+  Sandbox box;
+  const std::string args = "grasp " + test::sample("osd_learn33.pcd") + " --set output.timings=false -q";
+  const Result a = box.cli(args), b = box.cli(args);
+  CHECK(a.status == 0);
+  CHECK(a.out == b.out);
+  CHECK(a.out.find("timings_ms") == std::string::npos);
+}

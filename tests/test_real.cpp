@@ -1,0 +1,193 @@
+// The method on real sensor clouds (data/samples/real, see its README).
+#include <catch2/catch.hpp>
+#include <map>
+#include <set>
+
+#include "geograsp/json.hpp"
+#include "helpers.hpp"
+
+using namespace geograsp;
+
+namespace {
+
+// The mOSD ground truth: labels 1..9 table, 20..29 first object, ...; each
+// label is one segment. Recall: the share of object segments that some
+// object matches with IoU >= 0.5.
+double segmentation_recall(const test::Run& r) {
+  std::map<std::uint32_t, std::set<std::uint32_t>> segments;
+  for (std::uint32_t i = 0; i < r.loaded.cloud.size(); ++i)
+    if (r.loaded.cloud.labels[i] >= 20) segments[r.loaded.cloud.labels[i]].insert(i);
+  std::size_t matched = 0;
+  for (const auto& [label, pts] : segments) {
+    double best = 0;
+    for (const ObjectResult& o : r.result.objects) {
+      std::size_t inter = 0;
+      for (std::uint32_t i : o.indices) inter += pts.count(i);
+      best = std::max(best, double(inter) / double(pts.size() + o.indices.size() - inter));
+    }
+    matched += best >= 0.5;
+  }
+  return double(matched) / double(segments.size());
+}
+
+// The contact is one of the object's own points.
+bool on_object(const test::Run& r, const ObjectResult& o, const Vec3& p) {
+  for (std::uint32_t i : o.indices)
+    if (r.loaded.cloud.points[i] == p) return true;
+  return false;
+}
+
+}  // namespace
+
+TEST_CASE("osd_learn33: every object of the scene gets a grasp on its own points", "[real]") {
+  const test::Run r = test::run_file(test::sample("osd_learn33.pcd"));
+  CHECK(r.result.table_source == "ransac");
+  std::size_t with_grasp = 0;
+  for (const ObjectResult& o : r.result.objects) {
+    if (o.status != ObjectStatus::ok) continue;
+    ++with_grasp;
+    const Grasp& g = o.grasps.at(0);
+    CHECK(on_object(r, o, g.contacts[0]));
+    CHECK(on_object(r, o, g.contacts[1]));
+    CHECK(g.width_m > 0.005);
+    CHECK(g.width_m <= 0.177);
+    // Across the object: q1 on the p1 side, q2 on the p2 side of the search direction.
+    CHECK(o.initial.direction.dot(g.contacts[1] - g.contacts[0]) > 0);
+    CHECK((g.contacts[0] - o.initial_points[0]).norm() <= o.area_radius_m + 1e-6);
+    CHECK((g.contacts[1] - o.initial_points[1]).norm() <= o.area_radius_m + 1e-6);
+  }
+  CHECK(with_grasp >= 4);
+  CHECK(segmentation_recall(r) >= 0.8);
+  // Nearest first.
+  for (std::size_t i = 1; i < r.result.pick_order.size(); ++i)
+    CHECK(r.result.objects[std::size_t(r.result.pick_order[i - 1])].distance_to_camera_m <=
+          r.result.objects[std::size_t(r.result.pick_order[i])].distance_to_camera_m);
+}
+
+TEST_CASE("the OSD scenes are segmented like their ground truth", "[real]") {
+  // osd_learn20's boxes are stacked: touching objects are one cluster by design.
+  double sum = 0;
+  for (const char* f : {"osd_learn0.pcd", "osd_learn28.pcd", "osd_learn33.pcd", "osd_learn40.pcd"}) {
+    INFO(f);
+    const test::Run r = test::run_file(test::sample(f));
+    const double recall = segmentation_recall(r);
+    CHECK(recall >= 0.6);
+    sum += recall;
+    for (const ObjectResult& o : r.result.objects) CHECK(!o.grasps.empty());
+  }
+  CHECK(sum / 4 >= 0.8);
+}
+
+TEST_CASE("labels: 1 on the table, 2 + k on object k", "[real]") {
+  const test::Run r = test::run_file(test::sample("osd_learn0.pcd"));
+  std::size_t table = 0, agree = 0;
+  for (std::uint32_t i = 0; i < r.loaded.cloud.size(); ++i) {
+    if (r.result.labels[i] != 1) continue;
+    ++table;
+    agree += r.loaded.cloud.labels[i] >= 1 && r.loaded.cloud.labels[i] <= 9;
+  }
+  CHECK(table > 50000);
+  CHECK(double(agree) / double(table) > 0.95);
+  for (const ObjectResult& o : r.result.objects)
+    for (std::uint32_t i : o.indices) REQUIRE(r.result.labels[i] == std::uint32_t(2 + o.id));
+}
+
+TEST_CASE("isolated objects: no table, the whole cloud is one object", "[real]") {
+  const test::Run milk = test::run_file(test::sample("milk.pcd"));
+  CHECK(milk.result.table_source == "fallback");
+  REQUIRE(milk.result.objects.size() == 1);
+  CHECK(milk.result.objects[0].status == ObjectStatus::ok);
+  CHECK(milk.result.table_normal == Vec3(0, -1, 0));
+  const test::Run off = test::run_file(test::sample("milk.pcd"), {"table.enabled=false"});
+  CHECK(off.result.table_source == "disabled");
+  CHECK(off.result.objects.size() == 1);
+  // A z-up cloud with its camera pose: the table normal is the frame's +z.
+  const test::Run haf = test::run_file(test::sample("haf_object1_zup.pcd"), {}, "config/haf-object-zup.json");
+  CHECK(haf.result.table_source == "fallback");
+  REQUIRE(haf.result.objects.size() == 1);
+  CHECK(haf.result.objects[0].status == ObjectStatus::ok);
+  CHECK(haf.result.table_normal.isApprox(haf.result.frame.up_camera->normalized()));
+}
+
+TEST_CASE("z-up robot-frame scene with a camera pose", "[real]") {
+  const test::Run r = test::run_file(test::sample("haf_table1_zup.pcd"), {}, "config/haf-zup.json");
+  CHECK(r.result.table_source == "ransac");
+  // The table normal, mapped back to the z-up frame, is +z.
+  const Eigen::Vector3d up = r.result.frame.T_camera_cloud.linear().transpose() * r.result.table_normal.cast<double>();
+  CHECK(up.z() > 0.99);
+  CHECK(r.result.objects.size() >= 6);
+}
+
+TEST_CASE("VIEWPOINT: a viewer convention is ignored, a real pose is honoured", "[real]") {
+  const test::Run mug = test::run_file(test::sample("table_scene_mug_stereo_textured.pcd"));
+  CHECK(mug.result.frame.source == "viewpoint_ignored");
+  CHECK_FALSE(mug.result.warnings.empty());
+  CHECK_FALSE(mug.result.objects.empty());
+  const test::Run forced =
+      test::run_file(test::sample("table_scene_mug_stereo_textured.pcd"), {"input.viewpoint=honour"});
+  CHECK(forced.result.frame.source == "viewpoint");
+  CHECK(forced.result.cropped_points == 0);  // everything behind the camera
+
+  // A cloud written in a rotated frame with its true sensor pose in VIEWPOINT
+  // gives the same grasps as the camera-frame original.
+  LoadedCloud rotated = read_cloud(test::sample("osd_learn0.pcd"));
+  const Eigen::Isometry3d T_cloud_sensor(Eigen::Translation3d(0.1, -0.2, 0.3) *
+                                         Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()));
+  for (Vec3& p : rotated.cloud.points) p = (T_cloud_sensor * p.cast<double>()).cast<float>();
+  rotated.T_cloud_sensor = T_cloud_sensor;
+  rotated.has_viewpoint = true;
+  Settings s;
+  const SceneResult a = compute_grasps(rotated.cloud, camera_frame(rotated, s.input), s);
+  const test::Run b = test::run_file(test::sample("osd_learn0.pcd"));
+  CHECK(a.frame.source == "viewpoint");
+  REQUIRE(a.objects.size() == b.result.objects.size());
+  for (std::size_t k = 0; k < a.objects.size(); ++k) {
+    const double na = double(a.objects[k].indices.size()), nb = double(b.result.objects[k].indices.size());
+    CHECK(std::abs(na - nb) <= 0.01 * nb);
+    CHECK((a.objects[k].grasps[0].contacts[0] - b.result.objects[k].grasps[0].contacts[0]).norm() < 0.005f);
+  }
+}
+
+TEST_CASE("same input, same output", "[real][determinism]") {
+  for (const char* f : {"osd_learn33.pcd", "gpd_table_mug.pcd"}) {
+    const test::Run a = test::run_file(test::sample(f), {"output.timings=false"});
+    const test::Run b = test::run_file(test::sample(f), {"output.timings=false"});
+    CHECK(scene_json(a.loaded, a.result, a.settings).dump() == scene_json(b.loaded, b.result, b.settings).dump());
+  }
+}
+
+TEST_CASE("degenerate clouds give a status, never a crash", "[real][bad-input]") {
+  Settings s;
+  auto one_object = [&](const std::vector<Vec3>& pts) {
+    Cloud c;
+    c.points = pts;
+    c.width = std::uint32_t(pts.size());
+    return compute_grasps(c, CameraFrame{}, s);
+  };
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  // Non-finite only.
+  SceneResult r = one_object(std::vector<Vec3>(100, Vec3(nan, nan, nan)));
+  CHECK(r.objects.empty());
+  CHECK(r.warnings.at(0).find("no finite point") != std::string::npos);
+  // A single point.
+  r = one_object({Vec3(0, 0, 1)});
+  REQUIRE(r.objects.size() == 1);
+  CHECK(r.objects[0].status == ObjectStatus::too_few_points);
+  // Two points, repeated points, a line.
+  r = one_object({Vec3(0, 0, 1), Vec3(0.01f, 0, 1)});
+  CHECK(r.objects.at(0).status == ObjectStatus::too_few_points);
+  r = one_object(std::vector<Vec3>(500, Vec3(0.1f, 0.1f, 1)));
+  CHECK(r.objects.at(0).status == ObjectStatus::degenerate);
+  std::vector<Vec3> line;
+  for (int i = 0; i < 500; ++i) line.push_back(Vec3(0.001f * i, 0, 1));
+  r = one_object(line);
+  REQUIRE(r.objects.size() == 1);
+  CHECK(r.objects[0].status != ObjectStatus::ok);
+  CHECK_FALSE(r.objects[0].message.empty());
+  // Out of range: millimetres instead of metres.
+  std::vector<Vec3> mm;
+  for (int i = 0; i < 500; ++i) mm.push_back(Vec3(float(i), 0, 800));
+  r = one_object(mm);
+  CHECK(r.objects.empty());
+  CHECK(r.warnings.at(0).find("metres") != std::string::npos);
+}

@@ -1,0 +1,304 @@
+// Each stage against an oracle: PCL's implementation of the same definition,
+// brute force, or geometry with a known answer.
+#include <pcl/features/normal_3d.h>
+#include <pcl/filters/statistical_outlier_removal.h>
+#include <pcl/filters/voxel_grid.h>
+#include <pcl/point_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/extract_clusters.h>
+
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <random>
+#include <set>
+
+#include "geograsp/clusters.hpp"
+#include "geograsp/crop.hpp"
+#include "geograsp/grasping_areas.hpp"
+#include "geograsp/object_axis.hpp"
+#include "geograsp/outliers.hpp"
+#include "geograsp/surface.hpp"
+#include "geograsp/table.hpp"
+#include "helpers.hpp"
+
+using namespace geograsp;
+
+namespace {
+
+pcl::PointCloud<pcl::PointXYZ>::Ptr to_pcl(const std::vector<Vec3>& pts) {
+  pcl::PointCloud<pcl::PointXYZ>::Ptr c(new pcl::PointCloud<pcl::PointXYZ>);
+  for (const Vec3& p : pts) c->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+  return c;
+}
+
+// Points above the table of a real scene: the input of clustering.
+std::vector<Vec3> above_table_points(const std::string& file) {
+  test::Run r = test::run_file(test::sample(file));
+  std::vector<Vec3> pts;
+  for (std::size_t i = 0; i < r.loaded.cloud.size(); ++i)
+    if (r.result.labels[i] >= 2) pts.push_back(r.loaded.cloud.points[i]);
+  return pts;
+}
+
+std::vector<Vec3> blobs(std::uint32_t seed, int count, int per_blob) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<float> g(0.0f, 0.01f);
+  std::uniform_real_distribution<float> u(-0.3f, 0.3f);
+  std::vector<Vec3> pts;
+  for (int b = 0; b < count; ++b) {
+    const Vec3 c(u(rng), u(rng), 0.8f + u(rng));
+    for (int i = 0; i < per_blob; ++i) pts.push_back(c + Vec3(g(rng), g(rng), g(rng)));
+  }
+  return pts;
+}
+
+}  // namespace
+
+TEST_CASE("crop keeps finite points inside the box", "[stages]") {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const std::vector<Vec3> pts = {{0, 0, 1.0f}, {0, 0, 1.6f}, {nan, 0, 1}, {0, 0, -0.1f}, {2, 0, 1}};
+  CropSettings box;
+  CHECK(crop(pts, box) == std::vector<std::uint32_t>{0, 4});
+  box.max_x_m = 1.0;
+  CHECK(crop(pts, box) == std::vector<std::uint32_t>{0});
+}
+
+TEST_CASE("RANSAC finds a noisy plane among clutter, the same way every time", "[stages]") {
+  std::mt19937 rng(7);
+  std::normal_distribution<float> noise(0.0f, 0.002f);
+  std::uniform_real_distribution<float> u(-0.5f, 0.5f);
+  // Plane through (0, 0.3, 1) with normal (0, -0.8, -0.6): towards the camera.
+  const Vec3 n = Vec3(0, -0.8f, -0.6f).normalized(), p0(0, 0.3f, 1.0f);
+  const Vec3 e1 = Vec3::UnitX(), e2 = n.cross(e1);
+  std::vector<Vec3> pts;
+  for (int i = 0; i < 20000; ++i) pts.push_back(p0 + u(rng) * e1 + u(rng) * e2 + noise(rng) * n);
+  for (int i = 0; i < 8000; ++i) pts.push_back(Vec3(u(rng), u(rng), 1.0f + u(rng)));
+  std::vector<std::uint32_t> idx(pts.size());
+  std::iota(idx.begin(), idx.end(), 0u);
+  TableSettings s;
+  s.sample_points = 5000;
+  const TableFit a = find_table(pts, idx, s), b = find_table(pts, idx, s);
+  REQUIRE(a.found);
+  CHECK(std::abs(a.plane.normal.dot(n)) > 0.9999f);
+  CHECK(a.plane.normal.dot(n) > 0);  // oriented towards the camera at the origin
+  CHECK(std::abs(a.plane.signed_distance(p0)) < 1e-3f);
+  CHECK(a.inliers.size() >= 19900);
+  CHECK(a.plane.normal == b.plane.normal);
+  CHECK(a.inliers == b.inliers);
+}
+
+TEST_CASE("an object's face is not a table", "[stages]") {
+  // A box seen corner-on, alone: its largest face is the largest plane, with the other face behind it.
+  synth::Camera cam;
+  cam.T_world_camera = synth::look_at({0, -0.7, 0.1}, {0, 0, 0.1});
+  synth::Shape box;
+  box.size_m = {0.15, 0.15, 0.2};
+  box.T_world_shape.translation() = Eigen::Vector3d(0, 0, 0.1);
+  box.T_world_shape.linear() = Eigen::AngleAxisd(0.6, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Cloud c = synth::render(cam, {box}, nullptr);
+  std::vector<std::uint32_t> idx;
+  for (std::uint32_t i = 0; i < c.size(); ++i)
+    if (is_finite(c.points[i])) idx.push_back(i);
+  const TableFit fit = find_table(c.points, idx, {});
+  CHECK_FALSE(fit.found);
+  CHECK_FALSE(fit.reason.empty());
+}
+
+TEST_CASE("Euclidean clusters equal PCL's EuclideanClusterExtraction", "[stages][pcl]") {
+  auto check = [](const std::vector<Vec3>& pts, double tolerance, int min_size) {
+    ClusterSettings s;
+    s.tolerance_m = tolerance;
+    s.min_points = min_size;
+    std::vector<std::uint32_t> idx(pts.size());
+    std::iota(idx.begin(), idx.end(), 0u);
+    const auto ours = euclidean_clusters(pts, idx, s);
+
+    auto cloud = to_pcl(pts);
+    pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
+    tree->setInputCloud(cloud);
+    pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
+    ec.setClusterTolerance(tolerance);
+    ec.setMinClusterSize(min_size);
+    ec.setMaxClusterSize(int(s.max_points));
+    ec.setSearchMethod(tree);
+    ec.setInputCloud(cloud);
+    std::vector<pcl::PointIndices> theirs;
+    ec.extract(theirs);
+
+    std::set<std::vector<std::uint32_t>> a(ours.begin(), ours.end()), b;
+    for (const auto& pi : theirs) {
+      std::vector<std::uint32_t> v(pi.indices.begin(), pi.indices.end());
+      std::sort(v.begin(), v.end());
+      b.insert(v);
+    }
+    CHECK(ours.size() == theirs.size());
+    CHECK(a == b);
+    for (std::size_t i = 1; i < ours.size(); ++i) CHECK(ours[i - 1].size() >= ours[i].size());
+  };
+  SECTION("random blobs") {
+    check(blobs(3, 12, 400), 0.01, 50);
+  }
+  SECTION("touching blobs with a loose tolerance") {
+    check(blobs(5, 20, 300), 0.02, 10);
+  }
+  SECTION("a real scene above its table") {
+    check(above_table_points("osd_learn33.pcd"), 0.01, 200);
+  }
+}
+
+TEST_CASE("statistical outlier removal equals PCL's StatisticalOutlierRemoval", "[stages][pcl]") {
+  auto check = [](const std::vector<Vec3>& pts, int k, double mult) {
+    const auto ours = remove_statistical_outliers(pts, std::size_t(k), mult);
+    auto cloud = to_pcl(pts);
+    pcl::StatisticalOutlierRemoval<pcl::PointXYZ> sor;
+    sor.setInputCloud(cloud);
+    sor.setMeanK(k);
+    sor.setStddevMulThresh(mult);
+    pcl::Indices kept;
+    sor.filter(kept);
+    std::vector<std::uint32_t> theirs(kept.begin(), kept.end());
+    std::sort(theirs.begin(), theirs.end());
+    // Both compute the same statistics; float rounding may move a point that sits
+    // exactly on the threshold, so allow a handful in thousands.
+    std::vector<std::uint32_t> diff;
+    std::set_symmetric_difference(ours.begin(), ours.end(), theirs.begin(), theirs.end(), std::back_inserter(diff));
+    CHECK(diff.size() <= pts.size() / 2000);
+    CHECK(ours.size() < pts.size());  // something was removed
+  };
+  SECTION("blobs with scattered outliers") {
+    std::vector<Vec3> pts = blobs(11, 3, 1500);
+    std::mt19937 rng(1);
+    std::uniform_real_distribution<float> u(-0.4f, 0.4f);
+    for (int i = 0; i < 100; ++i) pts.push_back(Vec3(u(rng), u(rng), 0.8f + u(rng)));
+    check(pts, 50, 1.0);
+    check(pts, 8, 0.5);
+  }
+  SECTION("a real object") {
+    test::Run r = test::run_file(test::sample("osd_learn0.pcd"));
+    std::vector<Vec3> pts;
+    for (std::uint32_t i : r.result.objects.at(1).indices) pts.push_back(r.loaded.cloud.points[i]);
+    check(pts, 50, 1.0);
+  }
+}
+
+TEST_CASE("voxel representatives: one measured point per voxel of PCL's VoxelGrid", "[stages][pcl]") {
+  const std::vector<Vec3> pts = blobs(21, 2, 2000);
+  std::vector<std::uint32_t> all(pts.size());
+  std::iota(all.begin(), all.end(), 0u);
+  const float leaf = 0.015f;
+  const auto reps = voxel_representatives(pts, all, leaf);
+  pcl::VoxelGrid<pcl::PointXYZ> vg;
+  pcl::PointCloud<pcl::PointXYZ> out;
+  vg.setInputCloud(to_pcl(pts));
+  vg.setLeafSize(leaf, leaf, leaf);
+  vg.filter(out);
+  CHECK(reps.size() == out.size());
+  std::set<std::tuple<int, int, int>> voxels;
+  for (std::uint32_t i : reps) {
+    const Vec3& p = pts[i];
+    voxels.insert({int(std::floor(p.x() / leaf)), int(std::floor(p.y() / leaf)), int(std::floor(p.z() / leaf))});
+  }
+  CHECK(voxels.size() == reps.size());  // one per voxel
+}
+
+TEST_CASE("surface normal and Pauly curvature equal PCL's computePointNormal", "[stages][pcl]") {
+  std::vector<Vec3> pts;
+  // A cylinder of radius 4 cm sampled on a 2 mm grid, and a noisy plane.
+  for (int a = 0; a < 120; ++a)
+    for (int h = 0; h < 50; ++h)
+      pts.push_back(Vec3(0.04f * std::cos(a * 0.05f), 0.002f * h, 0.8f + 0.04f * std::sin(a * 0.05f)));
+  std::vector<std::uint32_t> all(pts.size());
+  std::iota(all.begin(), all.end(), 0u);
+  auto cloud = to_pcl(pts);
+  for (std::uint32_t q : {100u, 2500u, 4000u}) {
+    const SurfacePoint s = estimate_surface(pts, all, pts[q], 0.02f);
+    REQUIRE(s.valid);
+    pcl::Indices near;
+    for (std::uint32_t i = 0; i < pts.size(); ++i)
+      if ((pts[i] - pts[q]).norm() <= 0.02f) near.push_back(int(i));
+    Eigen::Vector4f plane;
+    float curvature = 0;
+    pcl::computePointNormal(*cloud, near, plane, curvature);
+    CHECK(std::abs(s.normal.dot(plane.head<3>())) == Approx(1.0f).margin(1e-4));
+    CHECK(s.curvature == Approx(curvature).margin(1e-4));
+    CHECK(s.curvature > 0.001f);       // curved
+    CHECK(s.normal.dot(-pts[q]) > 0);  // towards the camera at the origin
+  }
+  // A flat patch: curvature zero, normal along z.
+  std::vector<Vec3> flat;
+  for (int i = 0; i < 20; ++i)
+    for (int j = 0; j < 20; ++j) flat.push_back(Vec3(0.002f * i, 0.002f * j, 0.9f));
+  std::vector<std::uint32_t> fi(flat.size());
+  std::iota(fi.begin(), fi.end(), 0u);
+  const SurfacePoint f = estimate_surface(flat, fi, flat[210], 0.01f);
+  REQUIRE(f.valid);
+  CHECK(f.curvature == Approx(0.0f).margin(1e-6));
+  CHECK(f.normal.z() == Approx(-1.0f));
+  // Too few neighbours, or collinear ones: no surface.
+  const std::vector<Vec3> line = {{0, 0, 1}, {0.001f, 0, 1}, {0.002f, 0, 1}, {0.003f, 0, 1}};
+  CHECK_FALSE(estimate_surface(line, {0, 1, 2, 3}, line[1], 0.01f).valid);
+  CHECK_FALSE(estimate_surface(line, {0, 1}, line[0], 0.01f).valid);
+}
+
+TEST_CASE("main axis by PCA, with a fixed sign", "[stages]") {
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<float> u(-0.5f, 0.5f);
+  const Vec3 table_normal(0, -1, 0);
+  // A rod along (1, 0, 1)/sqrt2 lying on the table.
+  const Vec3 dir = Vec3(1, 0, 1).normalized();
+  std::vector<Vec3> rod;
+  for (int i = 0; i < 2000; ++i)
+    rod.push_back(Vec3(0, 0, 1) + dir * 0.3f * u(rng) + Vec3(0.01f * u(rng), 0.01f * u(rng), 0));
+  const ObjectAxis a = object_axis(rod, table_normal);
+  CHECK(test::angle_deg(a.axis.cast<double>(), dir.cast<double>()) < 1.0);
+  CHECK(a.axis.x() > 0);  // lying: along +X_C
+  CHECK(a.box.size_m.x() == Approx(0.3).margin(0.01));
+  // Standing: the axis points up, along the table normal.
+  std::vector<Vec3> post;
+  for (int i = 0; i < 2000; ++i) post.push_back(Vec3(0.01f * u(rng), 0.2f * u(rng), 1 + 0.01f * u(rng)));
+  const ObjectAxis b = object_axis(post, table_normal);
+  CHECK(b.axis.dot(table_normal) > 0.99f);
+  CHECK((b.box.axes.transpose() * b.box.axes).isApprox(Eigen::Matrix3f::Identity(), 1e-5f));
+  CHECK(b.box.axes.determinant() == Approx(1.0f));
+  // All points equal: degenerate.
+  CHECK(object_axis(std::vector<Vec3>(10, Vec3(0, 0, 1)), table_normal).degenerate);
+}
+
+TEST_CASE("the paper's geometric rules choose the search axis", "[stages]") {
+  // A cutting cloud spread along every camera axis: the extremes tell which axis was used.
+  const std::vector<Vec3> cut = {{-0.1f, 0, 1}, {0.1f, 0, 1}, {0, -0.1f, 1}, {0, 0.1f, 1}, {0, 0, 0.9f}, {0, 0, 1.1f}};
+  const std::vector<std::uint32_t> all = {0, 1, 2, 3, 4, 5};
+  const Vec3 side_normal = Vec3(0, -0.8f, -0.6f).normalized();  // camera looking down at 37 degrees
+  // Rule 1: lying along X_C -> extremes in Z_C.
+  InitialPoints ip = initial_points(cut, all, Vec3::UnitX(), side_normal, 0.9f);
+  CHECK(ip.rule == GraspRule::lying_along_x);
+  CHECK(ip.first == 4);
+  CHECK(ip.second == 5);
+  // Rule 2: standing (axis along the table normal) -> extremes in X_C.
+  ip = initial_points(cut, all, side_normal, side_normal, 0.9f);
+  CHECK(ip.rule == GraspRule::standing_or_along_z);
+  CHECK(ip.first == 0);
+  CHECK(ip.second == 1);
+  // Rule 2: lying along Z_C.
+  ip = initial_points(cut, all, Vec3(0, 0.6f, -0.8f), side_normal, 0.9f);
+  CHECK(ip.rule == GraspRule::standing_or_along_z);
+  // Top view (table normal along -Z_C): along X_C -> extremes in Y_C; otherwise X_C.
+  ip = initial_points(cut, all, Vec3::UnitX(), -Vec3::UnitZ(), 0.9f);
+  CHECK(ip.rule == GraspRule::top_view_along_x);
+  CHECK(ip.first == 2);
+  CHECK(ip.second == 3);
+  ip = initial_points(cut, all, Vec3::UnitY(), -Vec3::UnitZ(), 0.9f);
+  CHECK(ip.rule == GraspRule::top_view_other);
+  CHECK(ip.first == 0);
+}
+
+TEST_CASE("grasp-area radius follows the paper", "[stages]") {
+  CHECK(area_radius(0.20f, 0.03f, 2.0f, 0.9f) == Approx(0.06f));   // r = 2 x fingertip width
+  CHECK(area_radius(0.10f, 0.03f, 2.0f, 0.9f) == Approx(0.045f));  // w_obj <= 2r: 0.9 w_obj / 2
+  CHECK(area_radius(0.12f, 0.03f, 2.0f, 0.9f) == Approx(0.054f));  // boundary w_obj == 2r shrinks
+  const std::vector<Vec3> pts = {{0, 0, 1}, {0.01f, 0, 1}, {0.05f, 0, 1}};
+  CHECK(sphere_points(pts, Vec3(0, 0, 1), 0.02f) == std::vector<std::uint32_t>{0, 1});
+  Plane g = cutting_plane(Vec3(0, 0, 1), Vec3(2, 0, 0));
+  CHECK(g.normal.norm() == Approx(1.0f));
+  CHECK(cutting_cloud(pts, g, 0.007f) == std::vector<std::uint32_t>{0});
+}
