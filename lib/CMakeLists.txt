@@ -7,6 +7,7 @@ add_library(geograsp
   src/frames.cpp
   src/geometry.cpp
   src/spatial_grid.cpp
+  src/kdtree.cpp
   src/crop.cpp
   src/table.cpp
   src/clusters.cpp

@@ -14,12 +14,14 @@ add_executable(geograsp_tests
   test_cli.cpp
 )
 target_link_libraries(geograsp_tests PRIVATE geograsp geograsp_synth Catch2::Catch2 ${PCL_LIBRARIES})
-target_include_directories(geograsp_tests PRIVATE ${PCL_INCLUDE_DIRS} ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(geograsp_tests PRIVATE ${PCL_INCLUDE_DIRS} ${CMAKE_CURRENT_SOURCE_DIR}
+  ${PROJECT_SOURCE_DIR}/lib/src)  # internal headers (search structures) are tested too
 target_compile_definitions(geograsp_tests PRIVATE
   GEOGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GEOGRASP_CLI="$<TARGET_FILE:geograsp-cli>")
 add_dependencies(geograsp_tests geograsp-cli)
-catch_discover_tests(geograsp_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+catch_discover_tests(geograsp_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+  PROPERTIES TIMEOUT 300)  # a hang fails instead of stalling CI
 
 # The JSON output against docs/output-schema.json (python3-jsonschema, Debian).
 add_test(NAME output_schema

@@ -20,6 +20,7 @@
 #include "geograsp/surface.hpp"
 #include "geograsp/table.hpp"
 #include "helpers.hpp"
+#include "kdtree.hpp"
 
 using namespace geograsp;
 
@@ -301,4 +302,56 @@ TEST_CASE("grasp-area radius follows the paper", "[stages]") {
   Plane g = cutting_plane(Vec3(0, 0, 1), Vec3(2, 0, 0));
   CHECK(g.normal.norm() == Approx(1.0f));
   CHECK(cutting_cloud(pts, g, 0.007f) == std::vector<std::uint32_t>{0});
+}
+
+TEST_CASE("degenerate spreads cost what even ones cost: coincident and far-flung points", "[stages][bad-input]") {
+  // 100k coincident points: every point's neighbours are at distance 0, nothing is an outlier.
+  const std::vector<Vec3> same(100000, Vec3(0.1f, 0.2f, 0.9f));
+  CHECK(remove_statistical_outliers(same, 50, 1.0).size() == same.size());
+  // Two coincident heaps just over the tolerance apart are two clusters; just under, one.
+  std::vector<Vec3> two(50000, Vec3(0, 0, 1));
+  two.insert(two.end(), 50000, Vec3(0.0101f, 0, 1));
+  std::vector<std::uint32_t> idx(two.size());
+  std::iota(idx.begin(), idx.end(), 0u);
+  ClusterSettings s;
+  CHECK(euclidean_clusters(two, idx, s).size() == 2);
+  s.tolerance_m = 0.0102;
+  CHECK(euclidean_clusters(two, idx, s).size() == 1);
+  // Points a kilometre and 1e30 m away do not break the search structures.
+  std::vector<Vec3> far = blobs(4, 1, 500);
+  far.push_back(Vec3(1000.0f, 0, 1));
+  far.push_back(Vec3(1e30f, -1e30f, 1));
+  std::vector<std::uint32_t> fi(far.size());
+  std::iota(fi.begin(), fi.end(), 0u);
+  s.tolerance_m = 0.01;
+  s.min_points = 1;
+  CHECK(euclidean_clusters(far, fi, s).size() >= 3);
+  const auto kept = remove_statistical_outliers(far, 10, 1.0);
+  CHECK(std::find(kept.begin(), kept.end(), std::uint32_t(far.size() - 1)) == kept.end());
+}
+
+TEST_CASE("k-d tree neighbours equal brute force", "[stages]") {
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<float> u(-0.1f, 0.1f);
+  std::vector<Vec3> pts;
+  for (int i = 0; i < 3000; ++i) pts.push_back(Vec3(u(rng), u(rng), 1 + 0.1f * u(rng)));
+  for (int i = 0; i < 200; ++i) pts.push_back(pts[std::size_t(i)]);     // duplicates
+  for (int i = 0; i < 100; ++i) pts.push_back(Vec3(0.05f, u(rng), 1));  // a line
+  const detail::KdTree tree(pts);
+  std::vector<double> got, all;
+  for (std::size_t q = 0; q < pts.size(); q += 7) {
+    for (std::size_t k : {1u, 8u, 51u}) {
+      tree.nearest_distances(pts[q], k, got);
+      all.clear();
+      for (const Vec3& p : pts) all.push_back((p.cast<double>() - pts[q].cast<double>()).squaredNorm());
+      std::sort(all.begin(), all.end());
+      all.resize(k);
+      REQUIRE(got == all);
+    }
+  }
+  tree.nearest_distances(Vec3(5, 5, 5), 10, got);
+  CHECK(got.size() == 10);
+  const detail::KdTree small(std::vector<Vec3>(3, Vec3::Zero()));
+  small.nearest_distances(Vec3::Zero(), 10, got);
+  CHECK(got == std::vector<double>{0, 0, 0});
 }

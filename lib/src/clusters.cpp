@@ -53,12 +53,27 @@ std::vector<std::vector<std::uint32_t>> euclidean_clusters(const std::vector<Vec
         offsets.push_back({dx, dy, dz});
       }
 
+  // Bounds of each cell's points: cells whose points are too far apart are
+  // skipped without comparing pairs (coincident points cost nothing).
+  std::vector<std::pair<Vec3, Vec3>> bounds(grid.cell_count());
+  for (std::size_t c = 0; c < grid.cell_count(); ++c) {
+    Vec3 lo = grid.point(grid.begin(c)), hi = lo;
+    for (std::uint32_t i = grid.begin(c); i < grid.end(c); ++i)
+      lo = lo.cwiseMin(grid.point(i)), hi = hi.cwiseMax(grid.point(i));
+    bounds[c] = {lo, hi};
+  }
+  auto box_gap2 = [&](std::size_t a, std::size_t b) {
+    const Vec3 gap = (bounds[b].first - bounds[a].second).cwiseMax(bounds[a].first - bounds[b].second).cwiseMax(0.0f);
+    return gap.squaredNorm();
+  };
+
   DisjointSets sets(grid.cell_count());
   for (std::size_t a = 0; a < grid.cell_count(); ++a) {
     const auto& ca = grid.cell_coords(a);
     for (const auto& o : offsets) {
       const std::int64_t b = grid.find({ca[0] + o[0], ca[1] + o[1], ca[2] + o[2]});
       if (b < 0 || sets.find(std::uint32_t(a)) == sets.find(std::uint32_t(b))) continue;
+      if (box_gap2(a, std::size_t(b)) >= tol2) continue;
       bool joined = false;
       for (std::uint32_t i = grid.begin(a); i < grid.end(a) && !joined; ++i)
         for (std::uint32_t j = grid.begin(b); j < grid.end(b); ++j)
