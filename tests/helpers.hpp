@@ -2,7 +2,10 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <stdlib.h>
+
 #include <cmath>
+#include <fstream>
 #include <string>
 
 #include "geograsp/config.hpp"
@@ -19,6 +22,27 @@ inline std::string source_path(const std::string& relative) {
 inline std::string sample(const std::string& name) {
   return source_path("data/samples/real/" + name);
 }
+
+inline std::string read_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+inline void write_bytes(const std::string& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
+}
+
+/// A fresh directory under /tmp, removed with its contents at the end of the scope.
+struct TempDir {
+  std::string path;
+  TempDir() {
+    char tmpl[] = "/tmp/geograsp-test-XXXXXX";
+    path = mkdtemp(tmpl);
+  }
+  ~TempDir() { std::system(("rm -rf " + path).c_str()); }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  std::string file(const std::string& name) const { return path + "/" + name; }
+};
 
 /// Runs the whole method on a file with optional overrides.
 struct Run {

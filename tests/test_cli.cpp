@@ -15,26 +15,18 @@ struct Result {
   std::string out, err;
 };
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
+using test::read_bytes;
 
+// A temporary directory to run the CLI in.
 struct Sandbox {
-  std::string dir;
-  Sandbox() {
-    char tmpl[] = "/tmp/geograsp-cli-XXXXXX";
-    dir = mkdtemp(tmpl);
-  }
-  ~Sandbox() { std::system(("rm -rf " + dir).c_str()); }
-  std::string file(const std::string& name) const { return dir + "/" + name; }
-  void write(const std::string& name, const std::string& bytes) const {
-    std::ofstream(file(name), std::ios::binary) << bytes;
-  }
+  test::TempDir tmp;
+  const std::string& dir = tmp.path;
+  std::string file(const std::string& name) const { return tmp.file(name); }
+  void write(const std::string& name, const std::string& bytes) const { test::write_bytes(file(name), bytes); }
   Result cli(const std::string& args) const {
     const std::string cmd = std::string(GEOGRASP_CLI) + " " + args + " > " + file("stdout") + " 2> " + file("stderr");
     const int raw = std::system(cmd.c_str());
-    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(file("stdout")), slurp(file("stderr"))};
+    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, read_bytes(file("stdout")), read_bytes(file("stderr"))};
   }
 };
 
@@ -63,7 +55,7 @@ TEST_CASE("cli: -o, --labels-out, several clouds, table format", "[cli]") {
   CHECK(r.status == 0);
   CHECK(r.out.empty());
   CHECK(r.err.empty());  // -q
-  const auto doc = nlohmann::json::parse(slurp(box.file("out.json")));
+  const auto doc = nlohmann::json::parse(read_bytes(box.file("out.json")));
   REQUIRE(doc["clouds"].size() == 2);
   CHECK(doc["clouds"][1]["input"]["path"] == test::sample("milk.pcd"));
   const geograsp::LoadedCloud labels = geograsp::read_cloud(box.file("osd_learn0.labels.pcd"));
