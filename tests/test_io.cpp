@@ -1,4 +1,5 @@
 // The readers against PCL's, in every format, and every kind of bad file.
+#include <pcl/common/io.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
 #include <pcl/point_types.h>
@@ -89,6 +90,12 @@ TEST_CASE("every PCD and PLY encoding PCL writes reads back exactly", "[io][pcl]
     CHECK(c.cloud.organized());
     CHECK(c.cloud.labels == reference.cloud.labels);
   }
+  // Normals and curvature are read past.
+  pcl::PointCloud<pcl::PointXYZRGBNormal> with_normals;
+  pcl::copyPointCloud(cloud, with_normals);
+  REQUIRE(w.writeBinaryCompressed(dir.file("n.pcd"), with_normals) == 0);
+  check_against_pcl(dir.file("n.pcd"));
+  CHECK(read_cloud(dir.file("n.pcd")).cloud.rgba == reference.cloud.rgba);
   // PLY holds no NaN grid; write the finite points.
   pcl::PointCloud<pcl::PointXYZ> finite;
   for (const auto& p : cloud)

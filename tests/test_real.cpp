@@ -184,6 +184,16 @@ TEST_CASE("degenerate clouds give a status, never a crash", "[real][bad-input]")
   REQUIRE(r.objects.size() == 1);
   CHECK(r.objects[0].status != ObjectStatus::ok);
   CHECK_FALSE(r.objects[0].message.empty());
+  // A table and nothing on it.
+  {
+    const synth::Camera cam = test::side_camera(0.5);
+    const synth::Table table;
+    const SceneResult empty = compute_grasps(synth::render(cam, {}, &table), CameraFrame{}, s);
+    CHECK(empty.table_source == "ransac");
+    CHECK(empty.objects.empty());
+    CHECK(empty.pick_order.empty());
+    CHECK(empty.warnings.at(0).find("no object") != std::string::npos);
+  }
   // Out of range: millimetres instead of metres.
   std::vector<Vec3> mm;
   for (int i = 0; i < 500; ++i) mm.push_back(Vec3(float(i), 0, 800));
