@@ -29,11 +29,14 @@ std::string fmt_m(double v) {
 // estimated from the object points near the area.
 std::vector<Candidate> area_candidates(const std::vector<Vec3>& pts, const Vec3& center, float radius,
                                        const GraspSettings& s, std::size_t& area_points) {
-  const std::vector<std::uint32_t> area = sphere_points(pts, center, radius);
+  // The points that normals may need, then the area itself among them.
+  const std::vector<std::uint32_t> pool = sphere_points(pts, center, radius + float(s.normal_radius_m));
+  std::vector<std::uint32_t> area;
+  for (std::uint32_t i : pool)
+    if ((pts[i] - center).squaredNorm() <= radius * radius) area.push_back(i);
   area_points = area.size();
   const float leaf = float(s.voxel_factor * s.fingertip_width_m);
   const std::vector<std::uint32_t> reps = voxel_representatives(pts, area, leaf);
-  const std::vector<std::uint32_t> pool = sphere_points(pts, center, radius + float(s.normal_radius_m));
   std::vector<Candidate> out;
   out.reserve(reps.size());
   for (std::uint32_t i : reps) out.push_back({pts[i], estimate_surface(pts, pool, pts[i], float(s.normal_radius_m))});
