@@ -214,8 +214,7 @@ std::vector<ParamRow> describe_params() {
     if (!spec.choices.empty()) {
       for (const auto& c : spec.choices) range << (range.tellp() > 0 ? " \\| " : "") << c;
     } else if (std::isfinite(spec.min) || std::isfinite(spec.max)) {
-      range << (spec.min_exclusive ? "(" : "[") << spec.min << ", " << spec.max
-            << "]";
+      range << (spec.min_exclusive ? "(" : "[") << spec.min << ", " << spec.max << "]";
     }
     rows.push_back({key, spec.unit, Dumper::value_of(field).dump(), spec.doc, range.str()});
   });

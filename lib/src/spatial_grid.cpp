@@ -33,7 +33,7 @@ std::size_t SpatialGrid::slot_of(std::uint64_t key) const {
 }
 
 SpatialGrid::SpatialGrid(const std::vector<Vec3>& points, const std::vector<std::uint32_t>& indices, float cell_m)
-    : cell_(cell_m), inv_cell_(1.0f / cell_m) {
+    : inv_cell_(1.0f / cell_m) {
   const std::size_t n = indices.size();
   std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(n);
   for (std::size_t m = 0; m < n; ++m) keyed[m] = {pack(coords_of(points[indices[m]])), std::uint32_t(m)};

@@ -19,7 +19,6 @@ class SpatialGrid {
   /// Indexes points[indices[m]] for every member m = 0 .. indices.size()-1 in cells of edge `cell_m`.
   SpatialGrid(const std::vector<Vec3>& points, const std::vector<std::uint32_t>& indices, float cell_m);
 
-  float cell_size() const { return cell_; }
   std::size_t cell_count() const { return coords_.size(); }
   const Coords& cell_coords(std::size_t c) const { return coords_[c]; }
   /// Slots [begin, end) of cell c; member(slot) and point(slot) read them.
@@ -29,10 +28,8 @@ class SpatialGrid {
   const Vec3& point(std::uint32_t slot) const { return points_[slot]; }
   /// Cell holding integer coordinates c, or -1.
   std::int64_t find(const Coords& c) const;
-  Coords coords_of(const Vec3& p) const;
 
  private:
-  float cell_;
   float inv_cell_;
   std::vector<Coords> coords_;          // one per occupied cell, in key order
   std::vector<std::uint32_t> start_;    // cell c holds slots [start_[c], start_[c+1])
@@ -42,6 +39,7 @@ class SpatialGrid {
   std::uint64_t mask_ = 0;
 
   std::size_t slot_of(std::uint64_t key) const;
+  Coords coords_of(const Vec3& p) const;
 };
 
 }  // namespace geograsp::detail

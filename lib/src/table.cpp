@@ -110,9 +110,7 @@ TableFit find_table(const std::vector<Vec3>& points, const std::vector<std::uint
   fit.plane = best;
   fit.inliers = std::move(in);
   for (std::uint32_t i : candidates) {
-    const float d = best.signed_distance(points[i]);
-    fit.above += d > threshold;
-    fit.below += d < -threshold;
+    fit.below += best.signed_distance(points[i]) < -threshold;
   }
 
   const double share = double(fit.inliers.size()) / double(n);

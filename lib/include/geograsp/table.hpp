@@ -17,7 +17,6 @@ struct TableFit {
   Plane plane;                         ///< the best plane (also when rejected), normal towards the camera
   std::vector<std::uint32_t> inliers;  ///< cloud indices within the distance threshold
   std::size_t below = 0;               ///< candidates farther than the threshold beneath the plane
-  std::size_t above = 0;               ///< candidates farther than the threshold above it
   std::size_t iterations = 0;
   std::string reason;  ///< why no table, when !found
 };
