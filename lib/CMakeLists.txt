@@ -16,6 +16,9 @@ add_library(geograsp
   src/grasping_areas.cpp
   src/surface.cpp
   src/ranking.cpp
+  src/profiles.cpp
+  src/hand_pose.cpp
+  src/arm.cpp
   src/pipeline.cpp
   src/json_output.cpp
 )

@@ -12,6 +12,8 @@ add_executable(geograsp_tests
   test_known_answer.cpp
   test_real.cpp
   test_cli.cpp
+  test_arm.cpp
+  test_hand.cpp
 )
 target_link_libraries(geograsp_tests PRIVATE geograsp geograsp_synth Catch2::Catch2 ${PCL_LIBRARIES})
 target_include_directories(geograsp_tests PRIVATE ${PCL_INCLUDE_DIRS} ${CMAKE_CURRENT_SOURCE_DIR}

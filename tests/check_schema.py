@@ -22,6 +22,10 @@ with tempfile.TemporaryDirectory() as tmp:
         [os.path.join(samples, "milk.pcd"), "--set", "grasp.max_amplitude_m=0.01"],
         [os.path.join(samples, "osd_learn0.pcd"), bad, "--set", "output.timings=false"],
         [os.path.join(samples, "haf_table1_zup.pcd"), "-c", os.path.join(root, "config", "haf-zup.json")],
+        [os.path.join(samples, "osd_learn0.pcd"), "--hand", "robotiq-2f-85", "--arm", "pa10-mhi"],
+        [os.path.join(samples, "osd_learn0.pcd"), "--set", "hand.fingers=4", "--set", "grasp.top_k=2"],
+        [os.path.join(samples, "osd_learn0.pcd"), "--set", "hand.enabled=false"],
+        [os.path.join(samples, "osd_learn0.pcd"), "--set", "arm.enabled=false"],
     ]
     failures = 0
     for args in runs:

@@ -137,3 +137,34 @@ TEST_CASE("cli: same input, same bytes out", "[cli][determinism]") {
   CHECK(a.out == b.out);
   CHECK(a.out.find("timings_ms") == std::string::npos);
 }
+
+TEST_CASE("cli: --hand and --arm select presets; config --hand prints one", "[cli][hand]") {
+  Sandbox box;
+  Result r = box.cli("grasp " + test::sample("milk.pcd") + " --hand robotiq-2f-85 --arm pa10-mhi -q");
+  REQUIRE(r.status == 0);
+  auto doc = nlohmann::json::parse(r.out);
+  CHECK(doc["hand_model"]["profile"] == "robotiq-2f-85");
+  CHECK(doc["hand_model"]["max_amplitude_m"] == 0.085);
+  CHECK(doc["arm_model"]["link_lengths_m"][2] == 0.5);
+  const auto& hand = doc["objects"][0]["grasps"][0]["hand"];
+  CHECK(hand["fingertips"].contains("pad_1"));
+  CHECK(hand["joints_rad"].empty());
+
+  // A profile file works like its name; --set applies on top.
+  r = box.cli("grasp " + test::sample("osd_learn0.pcd") + " --hand " + test::source_path("config/hands/franka-hand.json") +
+              " --set grasp.fingertip_width_m=0.02 -q");
+  REQUIRE(r.status == 0);
+  doc = nlohmann::json::parse(r.out);
+  CHECK(doc["hand_model"]["tool_offset_m"] == 0.1034);
+  CHECK(doc["hand_model"]["fingertip_width_m"] == 0.02);
+  CHECK(doc["hand_model"]["max_amplitude_m"] == 0.08);
+
+  r = box.cli("grasp " + test::sample("milk.pcd") + " --hand shadow-hand");
+  CHECK(r.status == 1);
+  CHECK(lines(r.err) == 1);
+  CHECK(r.err.find("unknown hand profile 'shadow-hand'") != std::string::npos);
+
+  r = box.cli("config --hand allegro-right");
+  CHECK(r.status == 0);
+  CHECK(nlohmann::json::parse(r.out)["hand"]["left"] == false);
+}

@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iomanip>
@@ -17,6 +18,7 @@
 #include "geograsp/io.hpp"
 #include "geograsp/json.hpp"
 #include "geograsp/pipeline.hpp"
+#include "geograsp/profiles.hpp"
 
 namespace {
 
@@ -31,11 +33,48 @@ using nlohmann::json;
 struct GraspOptions {
   std::vector<std::string> clouds;
   std::string config_file;
+  std::string hand, arm;
   std::vector<std::string> overrides;
   std::string output;
   std::string labels_out;
   std::string format = "json";
 };
+
+// JSON for people and diffs: two-space indents, but arrays of numbers (points,
+// joint vectors, matrix rows) on one line each.
+void pretty(const json& v, int indent, std::string& out) {
+  const auto scalar = [](const json& e) { return !e.is_structured(); };
+  const std::string pad(std::size_t(indent + 2), ' '), end(std::size_t(indent), ' ');
+  if (v.is_array() && !v.empty() && std::all_of(v.begin(), v.end(), scalar)) {
+    out += "[";
+    for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + v[i].dump();
+    out += "]";
+  } else if (v.is_array() && !v.empty()) {
+    out += "[\n";
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      out += pad;
+      pretty(v[i], indent + 2, out);
+      out += i + 1 < v.size() ? ",\n" : "\n";
+    }
+    out += end + "]";
+  } else if (v.is_object() && !v.empty()) {
+    out += "{\n";
+    std::size_t i = 0;
+    for (auto it = v.begin(); it != v.end(); ++it, ++i) {
+      out += pad + json(it.key()).dump() + ": ";
+      pretty(it.value(), indent + 2, out);
+      out += i + 1 < v.size() ? ",\n" : "\n";
+    }
+    out += end + "}";
+  } else {
+    out += v.dump();
+  }
+}
+std::string pretty(const json& v) {
+  std::string out;
+  pretty(v, 0, out);
+  return out + "\n";
+}
 
 std::string stem(const std::string& path) {
   std::string name = path.substr(path.find_last_of('/') + 1);
@@ -59,8 +98,8 @@ std::string table_text(const json& doc) {
   }
   o << ": " << in["points"] << " points, table " << doc["table"]["source"].get<std::string>() << ", "
     << doc["objects"].size() << " objects, pick order " << doc["pick_order"].dump() << "\n";
-  o << "  id  points  status           dist_m  width_m   rank     r1     r2  contact 1 (m)              contact 2 "
-       "(m)\n";
+  o << "  id  points  status           dist_m  width_m   rank     r1     r2  arm  contact 1 (m)              "
+       "contact 2 (m)\n";
   for (const json& obj : doc["objects"]) {
     o << std::setw(4) << obj["id"].get<int>() << std::setw(8) << obj["points"].get<int>() << "  " << std::left
       << std::setw(15) << obj["status"].get<std::string>() << std::right;
@@ -79,6 +118,7 @@ std::string table_text(const json& doc) {
     };
     o << std::setw(9) << fixed(g["width_m"].get<double>(), 3) << std::setw(7) << fixed(g["rank"].get<double>(), 2)
       << std::setw(7) << fixed(g["r1"].get<double>(), 2) << std::setw(7) << fixed(g["r2"].get<double>(), 2) << "  "
+      << (!g.contains("arm") ? "-  " : g["arm"]["grasp"]["reachable"].get<bool>() ? "yes" : "no ") << "  "
       << std::left << std::setw(27) << point(g["contacts"][0]) << point(g["contacts"][1]) << std::right
       << (g["fallback"].get<bool>() ? "  (initial points)" : "") << "\n";
   }
@@ -89,6 +129,13 @@ int run_grasp(const GraspOptions& opt) {
   geograsp::Settings settings;
   try {
     if (!opt.config_file.empty()) geograsp::apply_config_file(settings, opt.config_file);
+    if (!opt.hand.empty()) {
+      if (opt.hand.find(".json") != std::string::npos)
+        geograsp::apply_config_file(settings, opt.hand);
+      else
+        geograsp::apply_override(settings, "hand.profile=" + opt.hand);
+    }
+    if (!opt.arm.empty()) geograsp::apply_override(settings, "arm.model=" + opt.arm);
     for (const std::string& kv : opt.overrides) geograsp::apply_override(settings, kv);
     geograsp::validate(settings);
   } catch (const geograsp::ConfigError& e) {
@@ -148,7 +195,7 @@ int run_grasp(const GraspOptions& opt) {
     for (const json& d : docs) text += table_text(d);
   } else {
     const json out = docs.size() == 1 ? docs[0] : json{{"schema", geograsp::kSchema}, {"clouds", docs}};
-    text = out.dump(2) + "\n";
+    text = pretty(out);
   }
   if (opt.output.empty()) {
     std::cout << text << std::flush;
@@ -163,9 +210,18 @@ int run_grasp(const GraspOptions& opt) {
   return status;
 }
 
-int run_config(bool markdown) {
+int run_config(bool markdown, const std::string& hand) {
+  if (!hand.empty()) {
+    try {
+      std::cout << pretty(geograsp::hand_profile(hand));
+    } catch (const geograsp::ConfigError& e) {
+      spdlog::error("{}", e.what());
+      return kExitUsage;
+    }
+    return kExitOk;
+  }
   if (!markdown) {
-    std::cout << geograsp::to_json(geograsp::Settings{}).dump(2) << "\n";
+    std::cout << pretty(geograsp::to_json(geograsp::Settings{}));
     return kExitOk;
   }
   std::cout << "| key | unit | default | range | effect |\n|---|---|---|---|---|\n";
@@ -195,6 +251,10 @@ int main(int argc, char** argv) {
   CLI::App* grasp = app.add_subcommand("grasp", "Compute grasps for every object of each cloud; JSON to stdout or -o");
   grasp->add_option("CLOUD", g.clouds, "PCD or PLY files")->required();
   grasp->add_option("-c,--config", g.config_file, "JSON configuration file (see config/default.json)");
+  grasp->add_option("--hand", g.hand,
+                    "Hand profile: allegro-left (default), allegro-right, robotiq-2f-85, robotiq-2f-140, "
+                    "franka-hand, or a profile file (config/hands/*.json); applied after -c, before --set");
+  grasp->add_option("--arm", g.arm, "Arm geometry: pa10-7c (default) or pa10-mhi; applied after -c, before --set");
   grasp->add_option("--set", g.overrides, "Override one value: key=value (repeatable), e.g. grasp.top_k=3")
       ->allow_extra_args(false);
   grasp->add_option("-o,--output", g.output, "Write the JSON here instead of stdout (written atomically)");
@@ -207,8 +267,10 @@ int main(int argc, char** argv) {
   grasp->add_flag("-q,--quiet", quiet, "Only errors on stderr");
 
   bool markdown = false;
+  std::string profile;
   CLI::App* config = app.add_subcommand("config", "Print the default configuration (every key with its default)");
   config->add_flag("--markdown", markdown, "Print the table of keys, units, defaults and effects instead");
+  config->add_option("--hand", profile, "Print the values a hand profile stands for (config/hands/NAME.json)");
 
   try {
     app.parse(argc, argv);
@@ -221,7 +283,7 @@ int main(int argc, char** argv) {
 
   try {
     if (*grasp) return run_grasp(g);
-    if (*config) return run_config(markdown);
+    if (*config) return run_config(markdown, profile);
   } catch (const std::exception& e) {
     spdlog::error("internal error: {}", e.what());
     return kExitInput;

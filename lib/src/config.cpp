@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "geograsp/errors.hpp"
+#include "geograsp/profiles.hpp"
 
 namespace geograsp {
 namespace {
@@ -84,9 +85,11 @@ struct Setter {
     }
     f = v;
   }
-  void set(std::array<double, 3>& f, const ParamSpec&) {
-    if (!value.is_array() || value.size() != 3) fail("expects an array of 3 numbers, got " + show(value));
-    for (std::size_t i = 0; i < 3; ++i) f[i] = number(value[i]);
+  template <std::size_t N>
+  void set(std::array<double, N>& f, const ParamSpec&) {
+    if (!value.is_array() || value.size() != N)
+      fail("expects an array of " + std::to_string(N) + " numbers, got " + show(value));
+    for (std::size_t i = 0; i < N; ++i) f[i] = number(value[i]);
   }
   void set(Mat4& f, const ParamSpec&) {
     std::vector<double> flat;
@@ -118,6 +121,11 @@ struct Dumper {
     return json(v);
   }
   static json value_of(const double& v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+  static json value_of(const Mat4& m) {  // 4 rows of 4
+    json rows = json::array();
+    for (std::size_t r = 0; r < 4; ++r) rows.push_back({m[4 * r], m[4 * r + 1], m[4 * r + 2], m[4 * r + 3]});
+    return rows;
+  }
   template <class T>
   void operator()(const char* key, const T& field, const ParamSpec&) {
     const std::string k = key;
@@ -132,7 +140,18 @@ std::vector<std::string> all_keys() {
   return keys;
 }
 
+void apply_config_object(Settings& s, const json& doc, const std::string& origin);
+
 void apply_value(Settings& s, const std::string& key, const json& value, const std::string& origin) {
+  // A preset first applies the values it stands for.
+  if ((key == "hand.profile" || key == "arm.model") && value.is_string()) {
+    try {
+      const std::string name = value.get<std::string>();
+      apply_config_object(s, key == "hand.profile" ? hand_profile(name) : arm_model(name), origin + ": " + key);
+    } catch (const ConfigError& e) {
+      throw ConfigError(origin + ": " + key + ": " + e.what());
+    }
+  }
   Setter setter{origin, key, value};
   for_each_param(s, setter);
   if (setter.found) return;
@@ -144,19 +163,29 @@ void apply_value(Settings& s, const std::string& key, const json& value, const s
   throw ConfigError(origin + ": unknown key '" + key + "'" + (known.empty() ? "" : " (known: " + known + ")"));
 }
 
-}  // namespace
-
-void apply_config(Settings& s, const json& doc, const std::string& origin) {
+// Presets (hand.profile, arm.model) first, so that the document's other values
+// apply on top of them whatever their order.
+void apply_config_object(Settings& s, const json& doc, const std::string& origin) {
   if (!doc.is_object()) throw ConfigError(origin + ": a configuration must be a JSON object");
+  std::vector<std::pair<std::string, const json*>> values;
   for (auto it = doc.begin(); it != doc.end(); ++it) {
     if (it.key() == "description" && it.value().is_string()) continue;  // free text for the reader
     if (!it.value().is_object()) {
-      apply_value(s, it.key(), it.value(), origin);  // "section.key": value
+      values.emplace_back(it.key(), &it.value());  // "section.key": value
       continue;
     }
     for (auto jt = it.value().begin(); jt != it.value().end(); ++jt)
-      apply_value(s, it.key() + "." + jt.key(), jt.value(), origin);
+      values.emplace_back(it.key() + "." + jt.key(), &jt.value());
   }
+  std::stable_partition(values.begin(), values.end(),
+                        [](const auto& v) { return v.first == "hand.profile" || v.first == "arm.model"; });
+  for (const auto& [key, value] : values) apply_value(s, key, *value, origin);
+}
+
+}  // namespace
+
+void apply_config(Settings& s, const json& doc, const std::string& origin) {
+  apply_config_object(s, doc, origin);
   validate(s);
 }
 
@@ -189,13 +218,25 @@ void validate(const Settings& s) {
   if (s.cluster.min_points > s.cluster.max_points) fail("cluster.min_points must not exceed cluster.max_points");
   const auto& n = s.table.fallback_normal;
   if (!(std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]) > 1e-9)) fail("table.fallback_normal must not be zero");
+  auto rigid = [&](const Mat4& T, const char* key) {
+    Eigen::Matrix3d R;
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) R(r, k) = T[std::size_t(4 * r + k)];
+    if (!(R.transpose() * R).isApprox(Eigen::Matrix3d::Identity(), 1e-4) || R.determinant() < 0 || T[12] != 0 ||
+        T[13] != 0 || T[14] != 0 || T[15] != 1)
+      fail(std::string(key) + " must be a rigid transform (orthonormal rotation, last row 0 0 0 1)");
+  };
   const Mat4& T = s.input.T_zup_camera;
-  Eigen::Matrix3d R;
-  for (int r = 0; r < 3; ++r)
-    for (int k = 0; k < 3; ++k) R(r, k) = T[std::size_t(4 * r + k)];
-  if (!(R.transpose() * R).isApprox(Eigen::Matrix3d::Identity(), 1e-4) || R.determinant() < 0 || T[12] != 0 ||
-      T[13] != 0 || T[14] != 0 || T[15] != 1)
-    fail("input.T_zup_camera must be a rigid transform (orthonormal rotation, last row 0 0 0 1)");
+  rigid(T, "input.T_zup_camera");
+  rigid(s.hand.T_flange_palm, "hand.T_flange_palm");
+  rigid(s.arm.T_base_camera, "arm.T_base_camera");
+  if (s.hand.kind == "parallel" && s.hand.fingers != 2) fail("hand.fingers must be 2 for a parallel gripper");
+  if (s.hand.kind == "allegro" && s.hand.fingers == 2) fail("hand.fingers must be 3 or 4 for an allegro hand");
+  for (double d : s.arm.link_lengths_m)
+    if (!(d > 0)) fail("arm.link_lengths_m must all be positive");
+  for (std::size_t i = 0; i < 7; ++i)
+    if (!(s.arm.joint_min_rad[i] < s.arm.joint_max_rad[i]))
+      fail("arm.joint_min_rad[" + std::to_string(i) + "] must be below arm.joint_max_rad[" + std::to_string(i) + "]");
   if (s.input.frame == "zup" && T == kIdentity4)
     fail("input.T_zup_camera (the camera pose in the z-up frame) is required when input.frame is zup");
 }

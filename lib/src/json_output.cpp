@@ -1,6 +1,7 @@
 #include <cmath>
 
 #include "geograsp/config.hpp"
+#include "geograsp/frames.hpp"
 #include "geograsp/json.hpp"
 
 namespace geograsp {
@@ -33,8 +34,42 @@ json mat4(const Eigen::Isometry3d& T) {
   return rows;
 }
 
-json grasp_json(const Grasp& g) {
-  return {{"rank", num(g.score.rank)},
+json pose_json(const Eigen::Isometry3d& T) {
+  const Eigen::Quaterniond q(T.linear());
+  const double sign = q.w() < 0 ? -1.0 : 1.0;  // one of the two equal quaternions: w >= 0
+  return {{"T_camera_palm", mat4(T)},
+          {"position_m", vec(T.translation().cast<float>())},
+          {"quaternion_wxyz", json::array({num(sign * q.w()), num(sign * q.x()), num(sign * q.y()), num(sign * q.z())})}};
+}
+
+json hand_json(const HandPose& h, const HandSettings& s) {
+  json j = pose_json(h.T_camera_palm);
+  j["profile"] = s.profile;
+  j["pregrasp"] = pose_json(h.T_camera_pregrasp);
+  j["lift"] = pose_json(h.T_camera_lift);
+  j["opening_m"] = num(h.opening_m);
+  json tips = json::object(), joints = json::object();
+  for (const auto& [name, p] : h.fingertips) tips[name] = vec(p.cast<float>());
+  for (const auto& [name, q] : h.joints_rad) joints[name] = arr(q);
+  j["fingertips"] = tips;
+  j["joints_rad"] = joints;
+  j["joints_within_limits"] = h.joints_within_limits;
+  j["notes"] = h.notes;
+  return j;
+}
+
+json ik_json(const IkSolution& k) {
+  return {{"reachable", k.reachable},
+          {"reason", k.reason},
+          {"joints_rad", k.reachable ? arr(k.q) : json(nullptr)},
+          {"psi_rad", k.reachable ? num(k.psi_rad) : json(nullptr)},
+          {"branch", k.branch},
+          {"residual_m", k.reachable ? num(k.residual_m) : json(nullptr)},
+          {"residual_rad", k.reachable ? num(k.residual_rad) : json(nullptr)}};
+}
+
+json grasp_json(const Grasp& g, const Settings& s) {
+  json j = {{"rank", num(g.score.rank)},
           {"r1", num(g.score.r1)},
           {"r2", num(g.score.r2)},
           {"contacts", json::array({vec(g.contacts[0]), vec(g.contacts[1])})},
@@ -47,9 +82,14 @@ json grasp_json(const Grasp& g) {
             {"cos_alpha", arr(g.score.cos_alpha)},
             {"cos_beta", num(g.score.cos_beta)}}},
           {"fallback", g.fallback}};
+  if (g.hand) j["hand"] = hand_json(*g.hand, s.hand);
+  if (g.arm)
+    j["arm"] = {{"pregrasp", ik_json(g.arm->pregrasp)}, {"grasp", ik_json(g.arm->grasp)}, {"lift", ik_json(g.arm->lift)}};
+  return j;
 }
 
-json object_json(const ObjectResult& o, bool timings) {
+json object_json(const ObjectResult& o, const Settings& s) {
+  const bool timings = s.output.timings;
   const bool has_axis = o.filtered_points > 0 && o.status != ObjectStatus::too_few_points;
   json obb = nullptr;
   if (has_axis) {
@@ -58,7 +98,7 @@ json object_json(const ObjectResult& o, bool timings) {
     obb = {{"center", vec(o.axis.box.center)}, {"axes", axes}, {"size_m", vec(o.axis.box.size_m)}};
   }
   json grasps = json::array();
-  for (const Grasp& g : o.grasps) grasps.push_back(grasp_json(g));
+  for (const Grasp& g : o.grasps) grasps.push_back(grasp_json(g, s));
   json j = {{"id", o.id},
             {"points", o.indices.size()},
             {"points_filtered", o.filtered_points},
@@ -99,7 +139,7 @@ json scene_json(const LoadedCloud& in, const SceneResult& r, const Settings& s) 
                 {"iterations", r.table.iterations},
                 {"reason", r.table.reason}};
   json objects = json::array();
-  for (const ObjectResult& o : r.objects) objects.push_back(object_json(o, s.output.timings));
+  for (const ObjectResult& o : r.objects) objects.push_back(object_json(o, s));
   json doc = {{"schema", kSchema},
               {"generator", {{"name", "geograsp"}, {"version", kVersion}}},
               {"input",
@@ -119,11 +159,29 @@ json scene_json(const LoadedCloud& in, const SceneResult& r, const Settings& s) 
               {"objects", objects},
               {"pick_order", r.pick_order},
               {"warnings", r.warnings}};
+  if (s.hand.enabled) {
+    doc["transforms"] = {{"T_base_camera", mat4(to_isometry(s.arm.T_base_camera))},
+                         {"T_flange_palm", mat4(to_isometry(s.hand.T_flange_palm))}};
+    json limits = json::array();
+    for (std::size_t i = 0; i < 7; ++i)
+      limits.push_back(json::array({num(s.arm.joint_min_rad[i]), num(s.arm.joint_max_rad[i])}));
+    doc["arm_model"] = {
+        {"name", s.arm.model}, {"link_lengths_m", arr(s.arm.link_lengths_m)}, {"joint_limits_rad", limits}};
+    doc["hand_model"] = {{"profile", s.hand.profile},
+                         {"kind", s.hand.kind},
+                         {"fingers", s.hand.fingers},
+                         {"left", s.hand.left},
+                         {"tip_radius_m", num(s.hand.tip_radius_m)},
+                         {"finger_spacing_m", num(s.hand.finger_spacing_m)},
+                         {"tool_offset_m", num(s.hand.tool_offset_m)},
+                         {"max_amplitude_m", num(s.grasp.max_amplitude_m)},
+                         {"fingertip_width_m", num(s.grasp.fingertip_width_m)}};
+  }
   if (s.output.timings) {
     const StageTimes& t = r.times;
     doc["timings_ms"] = {{"load", nullptr},          {"frame", num(t.frame_ms)},       {"crop", num(t.crop_ms)},
                          {"table", num(t.table_ms)}, {"clusters", num(t.clusters_ms)}, {"objects", num(t.objects_ms)},
-                         {"total", num(t.total_ms)}};
+                         {"targets", num(t.targets_ms)}, {"total", num(t.total_ms)}};
   }
   return doc;
 }

@@ -217,6 +217,25 @@ SceneResult compute_grasps(const Cloud& cloud, const CameraFrame& frame, const S
   }
   out.times.objects_ms = ms_since(t);
 
+  // 10. Hand pose (paper, "Estimation of hand pose") and arm targets for every grasp.
+  t = Clock::now();
+  if (s.hand.enabled) {
+    const ArmModel arm = ArmModel::from(s.arm);
+    const Eigen::Isometry3d T_base_camera = to_isometry(s.arm.T_base_camera);
+    const Eigen::Isometry3d T_palm_flange = to_isometry(s.hand.T_flange_palm).inverse();
+    const IkOptions ik{s.arm.rest_rad, s.arm.psi_step_rad, s.arm.margin_weight};
+    for (ObjectResult& o : out.objects)
+      for (Grasp& g : o.grasps) {
+        const HandPose& h = g.hand.emplace(hand_pose(g.contacts, o.axis.axis, out.table_normal, s.hand));
+        if (!s.arm.enabled) continue;
+        g.arm = plan_arm(arm,
+                         {T_base_camera * h.T_camera_pregrasp * T_palm_flange, T_base_camera * h.T_camera_palm * T_palm_flange,
+                          T_base_camera * h.T_camera_lift * T_palm_flange},
+                         ik);
+      }
+  }
+  out.times.targets_ms = ms_since(t);
+
   // The paper's clear-the-table order: nearest object first.
   for (const ObjectResult& o : out.objects)
     if (!o.grasps.empty()) out.pick_order.push_back(o.id);

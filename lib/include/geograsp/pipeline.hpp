@@ -4,12 +4,15 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "geograsp/cloud.hpp"
+#include "geograsp/arm.hpp"
 #include "geograsp/frames.hpp"
 #include "geograsp/grasping_areas.hpp"
+#include "geograsp/hand_pose.hpp"
 #include "geograsp/object_axis.hpp"
 #include "geograsp/ranking.hpp"
 #include "geograsp/settings.hpp"
@@ -34,6 +37,8 @@ struct Grasp {
   double width_m = 0.0;
   PairScore score;
   bool fallback = false;  ///< the initial points p1, p2 (status no_valid_pair)
+  std::optional<HandPose> hand;  ///< hand.enabled
+  std::optional<ArmPlan> arm;    ///< hand.enabled and arm.enabled
 };
 
 struct ObjectResult {
@@ -57,7 +62,7 @@ struct ObjectResult {
 };
 
 struct StageTimes {
-  double frame_ms = 0, crop_ms = 0, table_ms = 0, clusters_ms = 0, objects_ms = 0, total_ms = 0;
+  double frame_ms = 0, crop_ms = 0, table_ms = 0, clusters_ms = 0, objects_ms = 0, targets_ms = 0, total_ms = 0;
 };
 
 struct SceneResult {

@@ -72,6 +72,36 @@ struct GraspSettings {
   bool original_filters = false;  ///< the original code's extra candidate filters (not in the paper)
 };
 
+/// Hand pose (paper, "Estimation of hand pose"). A profile (hand.profile) sets
+/// the values below and grasp.max_amplitude_m, grasp.fingertip_width_m.
+struct HandSettings {
+  bool enabled = true;
+  std::string profile = "allegro-left";
+  std::string kind = "allegro";  ///< allegro (spherical tips, width-dependent back-off) or parallel (two pads)
+  std::int64_t fingers = 3;      ///< allegro: 3 (the paper) or 4; parallel: 2
+  bool left = true;              ///< left hand: mirrors the hand's y offsets
+  double tip_radius_m = 0.012;   ///< fingertip sphere radius (0: flat pads)
+  double finger_spacing_m = 0.0435;  ///< between neighbouring finger bases, across Y_H
+  double tool_offset_m = 0.0;        ///< parallel: palm origin to the pads' midpoint along X_H
+  Mat4 T_flange_palm = {-1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1, 0.14052, 0, 0, 0, 1};  ///< Tz(0.14052) Rz(pi)
+  double pregrasp_distance_m = 0.10;  ///< pre-grasp: further back along X_H
+  double lift_m = 0.15;               ///< lift: raised along the table normal
+};
+
+/// The arm: a 7-DoF S-R-S arm (PA-10) with closed-form inverse kinematics.
+struct ArmSettings {
+  bool enabled = true;
+  std::string model = "pa10-7c";
+  std::array<double, 4> link_lengths_m = {0.317, 0.450, 0.480, 0.070};  ///< d_bs, d_se, d_ew, d_wt
+  std::array<double, 7> joint_min_rad = {-3.08923, -1.58825, -3.03687, -2.39110, -4.45059, -2.87979, -4.45059};
+  std::array<double, 7> joint_max_rad = {3.08923, 1.58825, 3.03687, 2.39110, 4.45059, 2.87979, 4.45059};
+  /// Camera 0.4 m to the arm's right, 0.6 m above its base, looking along the base's x, 37 deg down.
+  Mat4 T_base_camera = {0, -0.6018150, 0.7986355, 0.1, -1, 0, 0, -0.4, 0, -0.7986355, -0.6018150, 0.6, 0, 0, 0, 1};
+  std::array<double, 7> rest_rad = {0.0, 0.5236, 0.0, 1.5708, 0.0, 1.0472, 0.0};
+  double psi_step_rad = 0.0873;  ///< arm-angle sampling step inside the feasible intervals
+  double margin_weight = 1.0;    ///< cost = norm(q - rest) - margin_weight x smallest joint-limit margin
+};
+
 struct OutputSettings {
   bool timings = true;  ///< per-stage timings in the JSON (off for byte-identical output)
 };
@@ -82,6 +112,8 @@ struct Settings {
   TableSettings table;
   ClusterSettings cluster;
   GraspSettings grasp;
+  HandSettings hand;
+  ArmSettings arm;
   OutputSettings output;
 };
 
@@ -197,6 +229,62 @@ void for_each_param(S& s, F&& f) {
               "Apply the original implementation's filters, which the paper does not describe: candidates no "
               "nearer the centroid than their initial point, pairs no narrower than the initial points, r1 >= 1 "
               "and r2 >= 1 (see README, differences)."});
+  f("hand.enabled", s.hand.enabled,
+    ParamSpec{"", "Compute palm frames, fingertip targets and pre-shapes for every grasp (and arm targets if on)."});
+  f("hand.profile", s.hand.profile,
+    ParamSpec{"",
+              "Hand profile: selecting one applies its hand.* values and grasp.max_amplitude_m, "
+              "grasp.fingertip_width_m (config/hands/NAME.json); other values of the same configuration apply on "
+              "top.",
+              -kInf,
+              kInf,
+              false,
+              {"allegro-left", "allegro-right", "robotiq-2f-85", "robotiq-2f-140", "franka-hand"}});
+  f("hand.kind", s.hand.kind,
+    ParamSpec{"",
+              "allegro: spherical tips, back-off c(w) from the Allegro calibration; parallel: two pads, fixed "
+              "hand.tool_offset_m.",
+              -kInf,
+              kInf,
+              false,
+              {"allegro", "parallel"}});
+  f("hand.fingers", s.hand.fingers,
+    ParamSpec{"", "Fingers in the grasp (paper, Figure 4): 2 (parallel), 3 or 4 (allegro).", 2, 4});
+  f("hand.left", s.hand.left, ParamSpec{"", "A left hand (the paper's): mirrors the hand's y offsets and spread."});
+  f("hand.tip_radius_m", s.hand.tip_radius_m,
+    ParamSpec{"m", "Fingertip sphere radius: tip centres sit this far outside the contacts (0: flat pads).", 0, 0.1});
+  f("hand.finger_spacing_m", s.hand.finger_spacing_m,
+    ParamSpec{"m", "Spacing of neighbouring fingertips across Y_H when two or three fingers wrap q2.", 0, 0.2});
+  f("hand.tool_offset_m", s.hand.tool_offset_m,
+    ParamSpec{"m", "Parallel grippers: distance along X_H from the palm frame to the midpoint of the pads.", 0, 1});
+  f("hand.T_flange_palm", s.hand.T_flange_palm,
+    ParamSpec{"m", "Mount: the palm frame O_H in the arm's flange frame (row-major 4x4)."});
+  f("hand.pregrasp_distance_m", s.hand.pregrasp_distance_m,
+    ParamSpec{"m", "Pre-grasp pose: this much further back along X_H (paper: 10 cm).", 0, 1});
+  f("hand.lift_m", s.hand.lift_m,
+    ParamSpec{"m", "Lift pose: the grasp pose raised this much along the table normal (paper: 15 cm).", 0, 1});
+  f("arm.enabled", s.arm.enabled,
+    ParamSpec{"", "Solve the arm's inverse kinematics for the pre-grasp, grasp and lift of every grasp."});
+  f("arm.model", s.arm.model,
+    ParamSpec{"", "Arm geometry preset: selecting one applies its arm.link_lengths_m.", -kInf, kInf, false,
+              {"pa10-7c", "pa10-mhi"}});
+  f("arm.link_lengths_m", s.arm.link_lengths_m,
+    ParamSpec{"m", "d_bs (base to shoulder), d_se (shoulder to elbow), d_ew (elbow to wrist), d_wt (wrist to flange)."});
+  f("arm.joint_min_rad", s.arm.joint_min_rad,
+    ParamSpec{"rad", "Lower joint limits S1 S2 S3 E1 E2 W1 W2 (PA-10: -177 -91 -174 -137 -255 -165 -255 deg)."});
+  f("arm.joint_max_rad", s.arm.joint_max_rad,
+    ParamSpec{"rad", "Upper joint limits S1 S2 S3 E1 E2 W1 W2 (PA-10: 177 91 174 137 255 165 255 deg)."});
+  f("arm.T_base_camera", s.arm.T_base_camera,
+    ParamSpec{"m",
+              "Camera pose in the arm's base frame (row-major 4x4, maps camera coordinates into the base frame); "
+              "the default puts the camera beside the arm (0.4 m to its right, 0.6 m up, looking along the base's x, 37 deg down), "
+              "as in the paper's Figure 1."});
+  f("arm.rest_rad", s.arm.rest_rad,
+    ParamSpec{"rad", "Rest posture: of all solutions of the grasp, the one nearest this wins."});
+  f("arm.psi_step_rad", s.arm.psi_step_rad,
+    ParamSpec{"rad", "Arm-angle sampling step inside each exact feasible interval (then refined).", 0.001, 1});
+  f("arm.margin_weight", s.arm.margin_weight,
+    ParamSpec{"", "Solution cost = norm(q - reference) - this x the smallest joint-limit margin (rad).", 0, 100});
   f("output.timings", s.output.timings,
     ParamSpec{"", "Write per-stage timings; off gives byte-identical output for the same input."});
 }

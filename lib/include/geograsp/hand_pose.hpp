@@ -1,0 +1,37 @@
+// Hand pose (paper, "Estimation of hand pose"): the palm frame O_H from the two
+// contacts and the object's axis, backed off so that closing the hand puts the
+// tips on the contacts; the fingertip targets of Figure 4; the pre-grasp and lift.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <array>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "geograsp/cloud.hpp"
+#include "geograsp/settings.hpp"
+
+namespace geograsp {
+
+struct HandPose {
+  Eigen::Isometry3d T_camera_palm, T_camera_pregrasp, T_camera_lift;  ///< palm poses (camera frame)
+  double opening_m = 0;  ///< allegro: between tip centres; parallel: between pads
+  std::vector<std::pair<std::string, Eigen::Vector3d>> fingertips;      ///< contact targets, camera frame
+  std::vector<std::pair<std::string, std::array<double, 4>>> joints_rad;  ///< Allegro pre-shape per finger
+  bool joints_within_limits = true;
+  std::vector<std::string> notes;  ///< e.g. a width outside the calibrated range
+};
+
+/// Z_H from q1 (thumb) to q2, X_H = Z_H x v (v: the object's main axis), Y_H = Z_H x X_H.
+/// X_H's sign is chosen so that the palm approaches from the camera's side and
+/// from above: it maximises X_H . (d - n), d the unit ray from the camera to the
+/// grasp centre, n the table normal (towards the camera).
+HandPose hand_pose(const std::array<Vec3, 2>& contacts, const Vec3& axis, const Vec3& table_normal,
+                   const HandSettings& hand);
+
+/// Where the Allegro's grasp centre sits in the palm frame for a tip-centre
+/// width w (the calibration table in the README), right hand.
+Eigen::Vector3d allegro_grasp_centre(double tip_centre_width_m);
+
+}  // namespace geograsp
