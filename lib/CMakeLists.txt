@@ -21,6 +21,7 @@ add_library(geograsp
   src/arm.cpp
   src/pipeline.cpp
   src/json_output.cpp
+  src/batch.cpp
 )
 target_include_directories(geograsp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(geograsp PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE liblzf::liblzf)

@@ -29,6 +29,8 @@ fi
 
 tests=OFF
 [ "$mode" = test ] && tests=ON
+# The runtime set-up keeps a build that already has the tests (demo after test).
+[ "$mode" = runtime ] && grep -q '^GEOGRASP_BUILD_TESTS:BOOL=ON' "$root/build/CMakeCache.txt" 2>/dev/null && tests=ON
 log=$(mktemp)
 trap 'rm -f "$log"' EXIT
 # Quiet when it works, the whole log when it does not.

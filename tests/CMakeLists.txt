@@ -14,6 +14,7 @@ add_executable(geograsp_tests
   test_cli.cpp
   test_arm.cpp
   test_hand.cpp
+  test_batch.cpp
 )
 target_link_libraries(geograsp_tests PRIVATE geograsp geograsp_synth Catch2::Catch2 ${PCL_LIBRARIES})
 target_include_directories(geograsp_tests PRIVATE ${PCL_INCLUDE_DIRS} ${CMAKE_CURRENT_SOURCE_DIR}

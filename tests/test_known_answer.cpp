@@ -165,3 +165,23 @@ TEST_CASE("an object wider than the hand is too_wide", "[known-answer]") {
   CHECK(c.object().grasps.empty());
   CHECK(c.object().message.find("wider than") != std::string::npos);
 }
+
+TEST_CASE("isolated objects (table already removed): an object's face is not taken for a table", "[known]") {
+  // A slim cylinder seen from the side: its front strip is a plane holding most
+  // points, with the rest behind it and nothing in front, unlike a table.
+  const std::vector<std::pair<ShapeKind, Eigen::Vector3d>> shapes = {{ShapeKind::cylinder, {0.05, 0.05, 0.2}},
+                                                                     {ShapeKind::cylinder, {0.07, 0.07, 0.12}},
+                                                                     {ShapeKind::box, {0.06, 0.09, 0.15}}};
+  for (const auto& [kind, size] : shapes) {
+    const Cloud full = synth::render(test::side_camera(0.6), {test::resting(kind, size, 0, 0.9)}, nullptr);
+    Cloud object;
+    for (std::size_t i = 0; i < full.size(); ++i)
+      if (full.labels[i] >= 2) object.points.push_back(full.points[i]);
+    object.width = std::uint32_t(object.points.size()), object.height = 1;
+    const SceneResult r = compute_grasps(object, CameraFrame{}, Settings{});
+    INFO("size " << size.transpose() << ": " << r.table.reason);
+    CHECK(r.table_source == "fallback");
+    REQUIRE(r.objects.size() == 1);
+    CHECK(r.objects[0].status == ObjectStatus::ok);
+  }
+}

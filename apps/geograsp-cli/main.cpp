@@ -6,12 +6,15 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <thread>
 #include <chrono>
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
 
+#include "batch.hpp"
+#include "common.hpp"
 #include "geograsp/config.hpp"
 #include "geograsp/errors.hpp"
 #include "geograsp/frames.hpp"
@@ -22,64 +25,16 @@
 
 namespace {
 
-// Exit codes (README, "Exit status").
-constexpr int kExitOk = 0;
-constexpr int kExitInput = 1;    // a cloud or the configuration could not be used
-constexpr int kExitUsage = 2;    // bad command line
-constexpr int kExitNoGrasp = 3;  // every cloud was read, but some cloud has no object with a grasp
-
+using namespace cli;
 using nlohmann::json;
 
 struct GraspOptions {
   std::vector<std::string> clouds;
-  std::string config_file;
-  std::string hand, arm;
-  std::vector<std::string> overrides;
+  SettingsOptions settings;
   std::string output;
   std::string labels_out;
   std::string format = "json";
 };
-
-// JSON for people and diffs: two-space indents, but arrays of numbers (points,
-// joint vectors, matrix rows) on one line each.
-void pretty(const json& v, int indent, std::string& out) {
-  const auto scalar = [](const json& e) { return !e.is_structured(); };
-  const std::string pad(std::size_t(indent + 2), ' '), end(std::size_t(indent), ' ');
-  if (v.is_array() && !v.empty() && std::all_of(v.begin(), v.end(), scalar)) {
-    out += "[";
-    for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + v[i].dump();
-    out += "]";
-  } else if (v.is_array() && !v.empty()) {
-    out += "[\n";
-    for (std::size_t i = 0; i < v.size(); ++i) {
-      out += pad;
-      pretty(v[i], indent + 2, out);
-      out += i + 1 < v.size() ? ",\n" : "\n";
-    }
-    out += end + "]";
-  } else if (v.is_object() && !v.empty()) {
-    out += "{\n";
-    std::size_t i = 0;
-    for (auto it = v.begin(); it != v.end(); ++it, ++i) {
-      out += pad + json(it.key()).dump() + ": ";
-      pretty(it.value(), indent + 2, out);
-      out += i + 1 < v.size() ? ",\n" : "\n";
-    }
-    out += end + "}";
-  } else {
-    out += v.dump();
-  }
-}
-std::string pretty(const json& v) {
-  std::string out;
-  pretty(v, 0, out);
-  return out + "\n";
-}
-
-std::string stem(const std::string& path) {
-  std::string name = path.substr(path.find_last_of('/') + 1);
-  return name.substr(0, name.find_last_of('.'));
-}
 
 std::string fixed(double v, int decimals) {
   std::ostringstream o;
@@ -128,16 +83,7 @@ std::string table_text(const json& doc) {
 int run_grasp(const GraspOptions& opt) {
   geograsp::Settings settings;
   try {
-    if (!opt.config_file.empty()) geograsp::apply_config_file(settings, opt.config_file);
-    if (!opt.hand.empty()) {
-      if (opt.hand.find(".json") != std::string::npos)
-        geograsp::apply_config_file(settings, opt.hand);
-      else
-        geograsp::apply_override(settings, "hand.profile=" + opt.hand);
-    }
-    if (!opt.arm.empty()) geograsp::apply_override(settings, "arm.model=" + opt.arm);
-    for (const std::string& kv : opt.overrides) geograsp::apply_override(settings, kv);
-    geograsp::validate(settings);
+    settings = load_settings(opt.settings);
   } catch (const geograsp::ConfigError& e) {
     spdlog::error("{}", e.what());
     return kExitInput;
@@ -151,43 +97,22 @@ int run_grasp(const GraspOptions& opt) {
   int status = kExitOk;
   json docs = json::array();
   for (const std::string& path : opt.clouds) {
-    try {
-      const auto t0 = std::chrono::steady_clock::now();
-      const geograsp::LoadedCloud loaded = geograsp::read_cloud(path, {settings.input.max_points});
-      const double load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      const geograsp::CameraFrame frame = geograsp::camera_frame(loaded, settings.input);
-      const geograsp::SceneResult result = geograsp::compute_grasps(loaded.cloud, frame, settings);
-      json doc = geograsp::scene_json(loaded, result, settings);
-      if (settings.output.timings) doc["timings_ms"]["load"] = std::round(load_ms * 1e3) / 1e3;
-      for (const std::string& w : result.warnings) spdlog::warn("{}: {}", path, w);
-      std::size_t with_grasp = 0;
-      for (const auto& o : result.objects) {
-        with_grasp += !o.grasps.empty();
-        if (o.status != geograsp::ObjectStatus::ok)
-          spdlog::info("{}: object {}: {}: {}", path, o.id, geograsp::to_string(o.status), o.message);
-      }
-      spdlog::info("{}: {} points, {} objects, {} with a grasp ({:.1f} ms + {:.1f} ms load)", path, result.points,
-                   result.objects.size(), with_grasp, result.times.total_ms, load_ms);
-      if (with_grasp == 0) {
+    std::string labels = opt.labels_out;
+    if (const auto at = labels.find("{name}"); at != std::string::npos) labels.replace(at, 6, stem(path));
+    CloudRun run = run_cloud(path, settings, labels);
+    if (run.failed) {
+      spdlog::error("{}", run.error);
+      status = kExitInput;
+    } else {
+      for (const std::string& w : run.warnings) spdlog::warn("{}: {}", path, w);
+      for (const std::string& n : run.notes) spdlog::info("{}: {}", path, n);
+      spdlog::info("{}: {}", path, run.summary);
+      if (!run.has_grasp) {
         spdlog::warn("{}: no object with a grasp", path);
         if (status == kExitOk) status = kExitNoGrasp;
       }
-      if (!opt.labels_out.empty()) {
-        std::string out = opt.labels_out;
-        if (const auto at = out.find("{name}"); at != std::string::npos) out.replace(at, 6, stem(path));
-        geograsp::write_labelled_pcd(out, loaded.cloud, result.labels);
-      }
-      docs.push_back(std::move(doc));
-    } catch (const geograsp::Error& e) {
-      spdlog::error("{}", e.what());
-      const auto* input = dynamic_cast<const geograsp::InputError*>(&e);
-      docs.push_back(geograsp::error_json(path, input && input->path() == path ? input->problem() : e.what()));
-      status = kExitInput;
-    } catch (const std::bad_alloc&) {
-      spdlog::error("{}: out of memory", path);
-      docs.push_back(geograsp::error_json(path, "out of memory"));
-      status = kExitInput;
     }
+    docs.push_back(std::move(run.doc));
   }
 
   std::string text;
@@ -250,12 +175,12 @@ int main(int argc, char** argv) {
   bool verbose = false, quiet = false;
   CLI::App* grasp = app.add_subcommand("grasp", "Compute grasps for every object of each cloud; JSON to stdout or -o");
   grasp->add_option("CLOUD", g.clouds, "PCD or PLY files")->required();
-  grasp->add_option("-c,--config", g.config_file, "JSON configuration file (see config/default.json)");
-  grasp->add_option("--hand", g.hand,
+  grasp->add_option("-c,--config", g.settings.config_file, "JSON configuration file (see config/default.json)");
+  grasp->add_option("--hand", g.settings.hand,
                     "Hand profile: allegro-left (default), allegro-right, robotiq-2f-85, robotiq-2f-140, "
                     "franka-hand, or a profile file (config/hands/*.json); applied after -c, before --set");
-  grasp->add_option("--arm", g.arm, "Arm geometry: pa10-7c (default) or pa10-mhi; applied after -c, before --set");
-  grasp->add_option("--set", g.overrides, "Override one value: key=value (repeatable), e.g. grasp.top_k=3")
+  grasp->add_option("--arm", g.settings.arm, "Arm geometry: pa10-7c (default) or pa10-mhi; applied after -c, before --set");
+  grasp->add_option("--set", g.settings.overrides, "Override one value: key=value (repeatable), e.g. grasp.top_k=3")
       ->allow_extra_args(false);
   grasp->add_option("-o,--output", g.output, "Write the JSON here instead of stdout (written atomically)");
   grasp->add_option("--labels-out", g.labels_out,
@@ -272,6 +197,35 @@ int main(int argc, char** argv) {
   config->add_flag("--markdown", markdown, "Print the table of keys, units, defaults and effects instead");
   config->add_option("--hand", profile, "Print the values a hand profile stands for (config/hands/NAME.json)");
 
+  BatchOptions b;
+  b.jobs = int(std::max(1u, std::thread::hardware_concurrency()));
+  CLI::App* batch = app.add_subcommand(
+      "batch", "Score a dataset: one JSON line per cloud (written as each finishes), a summary, shards");
+  batch->add_option("INPUT", b.inputs, "Clouds, directories (recursive *.pcd, *.ply) or manifests (.txt, .jsonl)")
+      ->required();
+  batch->add_option("-o,--output", b.output, "Results, one JSON record per input (JSON Lines)")->required();
+  batch->add_option("--summary", b.summary, "Write the summary (per object name and overall) here");
+  batch->add_option("-j,--jobs", b.jobs, "Clouds processed in parallel (default: the number of cores)")
+      ->check(CLI::Range(1, 1024));
+  batch->add_flag("--resume", b.resume, "Skip inputs already in the results file and append the rest");
+  batch->add_option("--shard", b.shard, "Process the K-th of N deterministic shares of the inputs (K/N, 1-based)");
+  batch->add_option("--reference", b.reference,
+                    "File name beside each cloud holding the executed grasp (x1,y1,z1,x2,y2,z2 or JSON)");
+  batch->add_option("-c,--config", b.settings.config_file, "JSON configuration file");
+  batch->add_option("--hand", b.settings.hand, "Hand profile or profile file (see grasp --help)");
+  batch->add_option("--arm", b.settings.arm, "Arm geometry: pa10-7c or pa10-mhi");
+  batch->add_option("--set", b.settings.overrides, "Override one value: key=value (repeatable)")
+      ->allow_extra_args(false);
+  batch->add_flag("-v,--verbose", verbose, "A log line per cloud");
+  batch->add_flag("-q,--quiet", b.quiet, "No progress and no summary table; errors only");
+
+  MergeOptions m;
+  CLI::App* merge = app.add_subcommand("merge", "Join the results of several shards into one summary");
+  merge->add_option("RESULTS", m.results, "Results files of batch runs (JSON Lines)")->required();
+  merge->add_option("--summary", m.summary, "Write the joint summary here");
+  merge->add_option("-o,--output", m.output, "Also write all records, sorted by input index, into one file");
+  merge->add_flag("-q,--quiet", m.quiet, "No summary table on stderr");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -279,11 +233,13 @@ int main(int argc, char** argv) {
     return code == 0 ? kExitOk : kExitUsage;
   }
   if (verbose) spdlog::set_level(spdlog::level::debug);
-  if (quiet) spdlog::set_level(spdlog::level::err);
+  if (quiet || b.quiet || m.quiet) spdlog::set_level(spdlog::level::err);
 
   try {
     if (*grasp) return run_grasp(g);
     if (*config) return run_config(markdown, profile);
+    if (*batch) return run_batch(b);
+    if (*merge) return run_merge(m);
   } catch (const std::exception& e) {
     spdlog::error("internal error: {}", e.what());
     return kExitInput;

@@ -109,8 +109,11 @@ TableFit find_table(const std::vector<Vec3>& points, const std::vector<std::uint
   face_camera(best);
   fit.plane = best;
   fit.inliers = std::move(in);
+  std::size_t above = 0;
   for (std::uint32_t i : candidates) {
-    fit.below += best.signed_distance(points[i]) < -threshold;
+    const float d = best.signed_distance(points[i]);
+    fit.below += d < -threshold;
+    above += d > threshold;
   }
 
   const double share = double(fit.inliers.size()) / double(n);
@@ -126,6 +129,11 @@ TableFit find_table(const std::vector<Vec3>& points, const std::vector<std::uint
   } else if (double(fit.below) > s.max_below_fraction * double(n)) {
     fit.reason = "the largest plane has " + std::to_string(int(std::lround(100.0 * double(fit.below) / double(n)))) +
                  "% of the points behind it: a face of an object, not a table";
+  } else if (fit.below > above && double(fit.below) > s.face_below_fraction * double(n)) {
+    fit.reason = "the largest plane has more points behind it (" +
+                 std::to_string(int(std::lround(100.0 * double(fit.below) / double(n)))) + "%) than in front (" +
+                 std::to_string(int(std::lround(100.0 * double(above) / double(n)))) +
+                 "%): a face of an object, not a table";
   } else {
     fit.found = true;
   }

@@ -42,6 +42,7 @@ struct TableSettings {
   std::int64_t seed = 12345;
   double min_inlier_fraction = 0.05;  ///< of the cropped points
   double max_below_fraction = 0.25;   ///< more points beneath the plane: an object face, not a table
+  double face_below_fraction = 0.02;  ///< more beneath than above, and this share beneath: an object face
   double max_tilt_rad = 0.7854;       ///< largest angle between the plane normal and "up"
   std::array<double, 3> fallback_normal = {0.0, -1.0, 0.0};  ///< camera frame, used without a table
 };
@@ -181,6 +182,11 @@ void for_each_param(S& s, F&& f) {
     ParamSpec{"",
               "A plane with a larger share of the cropped points beneath it (away from the camera) is a face of "
               "an isolated object, not a table.",
+              0, 1});
+  f("table.face_below_fraction", s.table.face_below_fraction,
+    ParamSpec{"",
+              "A plane with more of the cropped points behind it than in front of it, and more than this share "
+              "behind it, is the front face of an isolated object, not a table (a table has the objects in front).",
               0, 1});
   f("table.max_tilt_rad", s.table.max_tilt_rad,
     ParamSpec{"rad",

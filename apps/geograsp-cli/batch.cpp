@@ -1,0 +1,363 @@
+// geograsp-cli batch and merge: many clouds to one JSON line each, a summary,
+// shards for clusters. Each line is written and flushed as its cloud finishes,
+// so a crash or Ctrl-C loses nothing finished.
+#include "batch.hpp"
+
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "geograsp/batch.hpp"
+#include "geograsp/config.hpp"
+#include "geograsp/errors.hpp"
+#include "geograsp/io.hpp"
+#include "geograsp/json.hpp"
+
+namespace cli {
+namespace {
+
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+std::atomic<int> g_signal{0};
+extern "C" void on_signal(int sig) {
+  g_signal.store(sig);
+}
+
+std::string duration_text(double s) {
+  if (!std::isfinite(s) || s < 0) return "?";
+  const long t = long(s + 0.5);
+  char buf[32];
+  if (t >= 3600)
+    std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%ld:%02ld", t / 60, t % 60);
+  return buf;
+}
+
+// A bar on a terminal, a plain line every 10 s otherwise, nothing with -q.
+class Progress {
+ public:
+  Progress(std::size_t total, bool quiet) : total_(total), quiet_(quiet), tty_(isatty(STDERR_FILENO) != 0) {}
+  void step(std::size_t done, std::size_t failed) {
+    if (quiet_) return;
+    const auto now = Clock::now();
+    const double since_draw = std::chrono::duration<double>(now - last_).count();
+    if (done < total_ && since_draw < (tty_ ? 0.1 : 10.0)) return;
+    last_ = now;
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    const double rate = elapsed > 0 ? double(done) / elapsed : 0.0;
+    const double eta = rate > 0 ? double(total_ - done) / rate : NAN;
+    char tail[160];
+    std::snprintf(tail, sizeof tail, "%zu/%zu  %.1f clouds/s  ETA %s%s", done, total_, rate,
+                  duration_text(eta).c_str(), failed ? ("  " + std::to_string(failed) + " failed").c_str() : "");
+    if (tty_) {
+      const int width = 30, fill = total_ ? int(double(width) * double(done) / double(total_)) : width;
+      std::fprintf(stderr, "\r[%s%s] %s\033[K", std::string(std::size_t(fill), '#').c_str(),
+                   std::string(std::size_t(width - fill), '.').c_str(), tail);
+      drawn_ = true;
+    } else {
+      std::fprintf(stderr, "progress: %s\n", tail);
+    }
+    std::fflush(stderr);
+  }
+  // Clears the bar before a log line, and after the last step.
+  void clear() {
+    if (drawn_) std::fprintf(stderr, "\r\033[K");
+    drawn_ = false;
+  }
+
+ private:
+  std::size_t total_;
+  bool quiet_, tty_, drawn_ = false;
+  Clock::time_point start_ = Clock::now(), last_ = Clock::time_point{};
+};
+
+// The records already in a results file (complete lines only); the file is cut
+// after the last complete line so that appending continues cleanly.
+std::vector<json> read_existing(const std::string& path) {
+  std::vector<json> records;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return records;
+  std::string line;
+  std::streamoff good_end = 0, pos = 0;
+  while (std::getline(in, line)) {
+    const bool complete = !in.eof();  // a last line without '\n' was cut short
+    pos += std::streamoff(line.size()) + (complete ? 1 : 0);
+    if (!complete) break;
+    json j = json::parse(line, nullptr, false);
+    if (j.is_discarded() || !j.is_object()) break;
+    records.push_back(std::move(j));
+    good_end = pos;
+  }
+  in.close();
+  std::error_code ec;
+  if (std::filesystem::file_size(path, ec) != std::uintmax_t(good_end)) std::filesystem::resize_file(path, std::uintmax_t(good_end), ec);
+  if (ec) throw geograsp::Error(path + ": cannot truncate the partial last line: " + ec.message());
+  return records;
+}
+
+std::string cell(const json& v, int decimals) {
+  if (!v.is_number()) return "-";
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(decimals) << v.get<double>();
+  return o.str();
+}
+
+// The summary as the paper's Tables 1 and 3: one row per object name.
+std::string summary_table(const json& summary) {
+  std::ostringstream o;
+  const bool refs = summary["overall"].contains("reference");
+  o << std::left << std::setw(24) << "name" << std::right << std::setw(8) << "clouds" << std::setw(8) << "failed"
+    << std::setw(10) << "points" << std::setw(10) << "ms" << std::setw(9) << "rmse" << std::setw(8) << "rank"
+    << std::setw(8) << "ok";
+  if (refs) o << std::setw(8) << "ref" << std::setw(9) << "med_mm" << std::setw(9) << "p90_mm" << std::setw(8) << "<10mm";
+  o << "\n";
+  auto row = [&](const std::string& name, const json& s) {
+    o << std::left << std::setw(24) << (name.size() > 23 ? name.substr(0, 22) + "~" : name) << std::right
+      << std::setw(8) << s["clouds"].get<std::size_t>() << std::setw(8) << s["failures"].get<std::size_t>()
+      << std::setw(10) << cell(s["mean_points"], 0) << std::setw(10) << cell(s["mean_time_ms"], 2) << std::setw(9)
+      << cell(s["rmse_time_ms"], 2) << std::setw(8) << cell(s["mean_best_rank"], 2) << std::setw(8)
+      << cell(s["objects_ok_share"], 2);
+    if (refs) {
+      const json r = s.contains("reference") ? s["reference"] : json::object();
+      o << std::setw(8) << (r.contains("compared") ? std::to_string(r["compared"].get<std::size_t>()) : "-")
+        << std::setw(9) << cell(r.value("median_mm", json()), 1) << std::setw(9) << cell(r.value("p90_mm", json()), 1)
+        << std::setw(8) << cell(r.value("within_10mm", json()), 2);
+    }
+    o << "\n";
+  };
+  for (auto it = summary["by_name"].begin(); it != summary["by_name"].end(); ++it) row(it.key(), it.value());
+  row("(all)", summary["overall"]);
+  return o.str();
+}
+
+json summary_document(const geograsp::SummaryBuilder& builder, const json& config, std::size_t inputs) {
+  json s = builder.summary();
+  s["schema"] = "geograsp-summary/1";
+  s["generator"] = {{"name", "geograsp"}, {"version", geograsp::kVersion}};
+  s["inputs"] = inputs;
+  s["config"] = config;
+  return s;
+}
+
+void finish_summary(const json& summary, const std::string& path, bool quiet) {
+  if (!path.empty()) geograsp::write_file_atomically(path, pretty(summary));
+  if (!quiet) std::fprintf(stderr, "%s", summary_table(summary).c_str());
+}
+
+}  // namespace
+
+int run_batch(const BatchOptions& opt) {
+  geograsp::Settings settings;
+  std::vector<geograsp::BatchInput> inputs;
+  std::pair<int, int> shard{1, 1};
+  try {
+    settings = load_settings(opt.settings);
+    if (!opt.shard.empty()) shard = geograsp::parse_shard(opt.shard);
+    inputs = geograsp::expand_inputs(opt.inputs);
+  } catch (const geograsp::Error& e) {
+    spdlog::error("{}", e.what());
+    return kExitInput;
+  }
+  const json config = geograsp::to_json(settings);
+  const std::string id = geograsp::config_id(config);
+
+  // This shard's share: every N-th input, by position in the expanded list.
+  std::vector<std::size_t> mine;
+  for (std::size_t i = 0; i < inputs.size(); ++i)
+    if (int(i % std::size_t(shard.second)) == shard.first - 1) mine.push_back(i);
+
+  geograsp::SummaryBuilder summary;
+  std::set<std::string> done_paths;
+  if (opt.resume) {
+    std::vector<json> existing;
+    try {
+      existing = read_existing(opt.output);
+    } catch (const geograsp::Error& e) {
+      spdlog::error("{}", e.what());
+      return kExitInput;
+    }
+    for (const json& r : existing) {
+      if (r.contains("config_id") && r["config_id"] != id) {
+        spdlog::error("{}: written with another configuration (config_id {}, now {}); use a new output file",
+                      opt.output, r["config_id"].get<std::string>(), id);
+        return kExitInput;
+      }
+      if (r.contains("input") && r["input"].contains("path")) done_paths.insert(r["input"]["path"].get<std::string>());
+      summary.add(r);
+    }
+  }
+  std::vector<std::size_t> todo;
+  for (std::size_t i : mine)
+    if (!done_paths.count(inputs[i].path)) todo.push_back(i);
+
+  std::FILE* out = std::fopen(opt.output.c_str(), opt.resume ? "ab" : "wb");
+  if (!out) {
+    spdlog::error("{}: cannot open for writing: {}", opt.output, std::strerror(errno));
+    return kExitInput;
+  }
+  if (opt.resume && !done_paths.empty())
+    spdlog::info("{}: {} inputs already done, {} to go", opt.output, mine.size() - todo.size(), todo.size());
+
+  g_signal.store(0);
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+
+  Progress progress(todo.size(), opt.quiet);
+  std::mutex mutex;  // guards out, summary, progress and the counters
+  std::size_t done = 0, failed = 0, no_grasp = 0;
+  bool write_failed = false;
+  std::atomic<std::size_t> next{0};
+  auto worker = [&] {
+    for (;;) {
+      if (g_signal.load() != 0) return;
+      const std::size_t k = next.fetch_add(1);
+      if (k >= todo.size()) return;
+      const geograsp::BatchInput& in = inputs[todo[k]];
+      std::string reference_error;
+      std::optional<geograsp::ContactPair> reference = in.reference;
+      if (!reference && !opt.reference.empty()) {
+        const std::string ref_path = (std::filesystem::path(in.path).parent_path() / opt.reference).string();
+        std::ifstream ref_in(ref_path, std::ios::binary);
+        if (!ref_in) {
+          reference_error = "no reference file " + ref_path;
+        } else {
+          const std::string text((std::istreambuf_iterator<char>(ref_in)), {});
+          try {
+            reference = geograsp::parse_reference(text.substr(0, 1 << 16), ref_path);
+          } catch (const geograsp::Error& e) {
+            reference_error = e.what();
+          }
+        }
+      }
+      const bool want_reference = reference || !reference_error.empty();
+      CloudRun run = run_cloud(in.path, settings, "", [&](const geograsp::SceneResult& r, json& doc) {
+        if (reference) doc["reference"] = geograsp::compare_reference(r, *reference);
+      });
+      json& rec = run.doc;
+      rec.erase("config");  // once, in the summary; config_id ties each record to it
+      rec["config_id"] = id;
+      rec["index"] = todo[k];
+      rec["name"] = in.name;
+      if (want_reference && !rec.contains("reference") && !run.failed) rec["reference"] = {{"error", reference_error}};
+      const std::string line = rec.dump() + "\n";
+
+      std::lock_guard<std::mutex> lock(mutex);
+      if (std::fwrite(line.data(), 1, line.size(), out) != line.size() || std::fflush(out) != 0) write_failed = true;
+      summary.add(rec);
+      ++done;
+      failed += run.failed;
+      no_grasp += !run.failed && !run.has_grasp;
+      if (run.failed) {
+        progress.clear();
+        spdlog::error("{}", run.error);
+      } else {
+        for (const std::string& w : run.warnings) spdlog::debug("{}: {}", in.path, w);
+        spdlog::debug("{}: {}", in.path, run.summary);
+      }
+      progress.step(done, failed);
+    }
+  };
+  const std::size_t jobs = std::max<std::size_t>(1, std::min<std::size_t>(std::size_t(opt.jobs), todo.size()));
+  std::vector<std::thread> pool;
+  for (std::size_t t = 1; t < jobs; ++t) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+  progress.clear();
+  const bool closed = std::fclose(out) == 0;
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+
+  if (write_failed || !closed) {
+    spdlog::error("{}: write failed: {}", opt.output, std::strerror(errno));
+    return kExitInput;
+  }
+  if (g_signal.load() != 0) {
+    spdlog::error("interrupted: {} of {} inputs done and saved in {}; run again with --resume to finish", done,
+                  todo.size(), opt.output);
+    return kExitInterrupted;
+  }
+  try {
+    finish_summary(summary_document(summary, config, mine.size()), opt.summary, opt.quiet);
+  } catch (const geograsp::Error& e) {
+    spdlog::error("{}", e.what());
+    return kExitInput;
+  }
+  if (failed) spdlog::error("{} of {} inputs failed", failed, todo.size());
+  if (failed) return kExitInput;
+  return no_grasp ? kExitNoGrasp : kExitOk;
+}
+
+int run_merge(const MergeOptions& opt) {
+  geograsp::SummaryBuilder summary;
+  std::set<std::string> seen;
+  std::vector<std::pair<std::size_t, std::string>> lines;  // only with -o
+  json config;
+  std::size_t records = 0, duplicates = 0;
+  for (const std::string& path : opt.results) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+      spdlog::error("{}: cannot open", path);
+      return kExitInput;
+    }
+    std::string line;
+    for (std::size_t n = 1; std::getline(in, line); ++n) {
+      if (line.empty()) continue;
+      const json r = json::parse(line, nullptr, false);
+      if (r.is_discarded() || !r.is_object() || !r.contains("input")) {
+        if (in.eof()) break;  // a last line cut short by a crash
+        spdlog::error("{}:{}: not a batch record", path, n);
+        return kExitInput;
+      }
+      const std::string key = r["input"].value("path", std::string());
+      if (!seen.insert(key).second) {
+        ++duplicates;
+        continue;
+      }
+      if (r.contains("config_id")) {
+        if (config.is_null()) config = r["config_id"];
+        if (r["config_id"] != config) {
+          spdlog::error("{}:{}: written with another configuration (config_id {}, first {})", path, n,
+                        r["config_id"].get<std::string>(), config.get<std::string>());
+          return kExitInput;
+        }
+      }
+      summary.add(r);
+      ++records;
+      if (!opt.output.empty()) lines.emplace_back(r.value("index", std::size_t(0)), line);
+    }
+  }
+  if (duplicates) spdlog::warn("{} duplicate records (same input path) skipped", duplicates);
+  try {
+    if (!opt.output.empty()) {
+      std::stable_sort(lines.begin(), lines.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+      std::string text;
+      for (const auto& l : lines) text += l.second + "\n";
+      geograsp::write_file_atomically(opt.output, text);
+    }
+    json s = summary.summary();
+    s["schema"] = "geograsp-summary/1";
+    s["generator"] = {{"name", "geograsp"}, {"version", geograsp::kVersion}};
+    s["inputs"] = records;
+    s["config_id"] = config;
+    finish_summary(s, opt.summary, opt.quiet);
+  } catch (const geograsp::Error& e) {
+    spdlog::error("{}", e.what());
+    return kExitInput;
+  }
+  return kExitOk;
+}
+
+}  // namespace cli

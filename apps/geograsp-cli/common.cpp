@@ -1,0 +1,113 @@
+#include "common.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "geograsp/config.hpp"
+#include "geograsp/errors.hpp"
+#include "geograsp/frames.hpp"
+#include "geograsp/io.hpp"
+#include "geograsp/json.hpp"
+
+namespace cli {
+
+using nlohmann::json;
+
+geograsp::Settings load_settings(const SettingsOptions& opt) {
+  geograsp::Settings settings;
+  if (!opt.config_file.empty()) geograsp::apply_config_file(settings, opt.config_file);
+  if (!opt.hand.empty()) {
+    if (opt.hand.find(".json") != std::string::npos)
+      geograsp::apply_config_file(settings, opt.hand);
+    else
+      geograsp::apply_override(settings, "hand.profile=" + opt.hand);
+  }
+  if (!opt.arm.empty()) geograsp::apply_override(settings, "arm.model=" + opt.arm);
+  for (const std::string& kv : opt.overrides) geograsp::apply_override(settings, kv);
+  geograsp::validate(settings);
+  return settings;
+}
+
+CloudRun run_cloud(const std::string& path, const geograsp::Settings& settings, const std::string& labels_out,
+                   const Extend& extend) {
+  CloudRun run;
+  try {
+    const auto t0 = std::chrono::steady_clock::now();
+    const geograsp::LoadedCloud loaded = geograsp::read_cloud(path, {settings.input.max_points});
+    const double load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const geograsp::CameraFrame frame = geograsp::camera_frame(loaded, settings.input);
+    const geograsp::SceneResult result = geograsp::compute_grasps(loaded.cloud, frame, settings);
+    run.doc = geograsp::scene_json(loaded, result, settings);
+    if (settings.output.timings) run.doc["timings_ms"]["load"] = std::round(load_ms * 1e3) / 1e3;
+    run.warnings = result.warnings;
+    std::size_t with_grasp = 0;
+    for (const auto& o : result.objects) {
+      with_grasp += !o.grasps.empty();
+      if (o.status != geograsp::ObjectStatus::ok)
+        run.notes.push_back("object " + std::to_string(o.id) + ": " + geograsp::to_string(o.status) + ": " +
+                            o.message);
+    }
+    run.has_grasp = with_grasp > 0;
+    char line[200];
+    std::snprintf(line, sizeof line, "%zu points, %zu objects, %zu with a grasp (%.1f ms + %.1f ms load)",
+                  result.points, result.objects.size(), with_grasp, result.times.total_ms, load_ms);
+    run.summary = line;
+    if (extend) extend(result, run.doc);
+    if (!labels_out.empty()) geograsp::write_labelled_pcd(labels_out, loaded.cloud, result.labels);
+  } catch (const geograsp::Error& e) {
+    const auto* input = dynamic_cast<const geograsp::InputError*>(&e);
+    run.failed = true;
+    run.error = e.what();
+    run.doc = geograsp::error_json(path, input && input->path() == path ? input->problem() : e.what());
+  } catch (const std::bad_alloc&) {
+    run.failed = true;
+    run.error = path + ": out of memory";
+    run.doc = geograsp::error_json(path, "out of memory");
+  }
+  return run;
+}
+
+namespace {
+void pretty(const json& v, int indent, std::string& out) {
+  const auto scalar = [](const json& e) { return !e.is_structured(); };
+  const std::string pad(std::size_t(indent + 2), ' '), end(std::size_t(indent), ' ');
+  if (v.is_array() && !v.empty() && std::all_of(v.begin(), v.end(), scalar)) {
+    out += "[";
+    for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + v[i].dump();
+    out += "]";
+  } else if (v.is_array() && !v.empty()) {
+    out += "[\n";
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      out += pad;
+      pretty(v[i], indent + 2, out);
+      out += i + 1 < v.size() ? ",\n" : "\n";
+    }
+    out += end + "]";
+  } else if (v.is_object() && !v.empty()) {
+    out += "{\n";
+    std::size_t i = 0;
+    for (auto it = v.begin(); it != v.end(); ++it, ++i) {
+      out += pad + json(it.key()).dump() + ": ";
+      pretty(it.value(), indent + 2, out);
+      out += i + 1 < v.size() ? ",\n" : "\n";
+    }
+    out += end + "}";
+  } else {
+    out += v.dump();
+  }
+}
+}  // namespace
+
+std::string pretty(const json& v) {
+  std::string out;
+  pretty(v, 0, out);
+  return out + "\n";
+}
+
+std::string stem(const std::string& path) {
+  std::string name = path.substr(path.find_last_of('/') + 1);
+  return name.substr(0, name.find_last_of('.'));
+}
+
+}  // namespace cli

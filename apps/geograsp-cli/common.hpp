@@ -1,0 +1,53 @@
+// What the grasp and batch commands share: settings from the command line,
+// one cloud from file to JSON document, and JSON text for people and diffs.
+#pragma once
+
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "geograsp/pipeline.hpp"
+#include "geograsp/settings.hpp"
+
+namespace cli {
+
+// Exit codes (README, "Exit status").
+constexpr int kExitOk = 0;
+constexpr int kExitInput = 1;    // a cloud or the configuration could not be used
+constexpr int kExitUsage = 2;    // bad command line
+constexpr int kExitNoGrasp = 3;  // every cloud was read, but some cloud has no object with a grasp
+constexpr int kExitInterrupted = 130;
+
+struct SettingsOptions {
+  std::string config_file, hand, arm;
+  std::vector<std::string> overrides;
+};
+
+/// -c, then --hand and --arm, then each --set. Throws geograsp::ConfigError.
+geograsp::Settings load_settings(const SettingsOptions& options);
+
+/// One cloud through the whole method.
+struct CloudRun {
+  nlohmann::json doc;  ///< the grasp document, or the error document
+  bool failed = false;
+  bool has_grasp = false;
+  std::string error;                  ///< one line, naming the file
+  std::vector<std::string> warnings;  ///< the scene's warnings
+  std::vector<std::string> notes;     ///< per-object statuses other than ok
+  std::string summary;                ///< "N points, K objects, ..."
+};
+
+/// Reads, computes and documents one cloud; never throws for a bad cloud.
+/// `labels_out`, when not empty, receives the labelled cloud; `extend`, when
+/// set, may add to the document from the scene result.
+using Extend = std::function<void(const geograsp::SceneResult&, nlohmann::json&)>;
+CloudRun run_cloud(const std::string& path, const geograsp::Settings& settings, const std::string& labels_out = "",
+                   const Extend& extend = nullptr);
+
+/// Two-space indents, arrays of numbers on one line.
+std::string pretty(const nlohmann::json& value);
+
+std::string stem(const std::string& path);
+
+}  // namespace cli
