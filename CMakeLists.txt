@@ -22,6 +22,7 @@ find_package(liblzf REQUIRED)
 
 add_subdirectory(lib)
 add_subdirectory(apps/geograsp-cli)
+add_subdirectory(apps/geograsp-synth)
 
 if(GEOGRASP_BUILD_TESTS)
   enable_testing()

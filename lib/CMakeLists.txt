@@ -29,6 +29,6 @@ target_compile_options(geograsp PRIVATE -Wall -Wextra -Wpedantic)
 
 # Virtual depth camera over simple shapes: clouds with a known answer for the
 # tests (and the bundled object set).
-add_library(geograsp_synth src/synth/raycast.cpp)
+add_library(geograsp_synth src/synth/raycast.cpp src/synth/mesh.cpp src/synth/objects.cpp src/truth.cpp)
 target_link_libraries(geograsp_synth PUBLIC geograsp)
 target_compile_options(geograsp_synth PRIVATE -Wall -Wextra -Wpedantic)

@@ -15,14 +15,17 @@ add_executable(geograsp_tests
   test_arm.cpp
   test_hand.cpp
   test_batch.cpp
+  test_golden.cpp
+  test_synth.cpp
 )
 target_link_libraries(geograsp_tests PRIVATE geograsp geograsp_synth Catch2::Catch2 ${PCL_LIBRARIES})
 target_include_directories(geograsp_tests PRIVATE ${PCL_INCLUDE_DIRS} ${CMAKE_CURRENT_SOURCE_DIR}
   ${PROJECT_SOURCE_DIR}/lib/src)  # internal headers (search structures) are tested too
 target_compile_definitions(geograsp_tests PRIVATE
   GEOGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  GEOGRASP_CLI="$<TARGET_FILE:geograsp-cli>")
-add_dependencies(geograsp_tests geograsp-cli)
+  GEOGRASP_CLI="$<TARGET_FILE:geograsp-cli>"
+  GEOGRASP_SYNTH="$<TARGET_FILE:geograsp-synth>")
+add_dependencies(geograsp_tests geograsp-cli geograsp-synth)
 catch_discover_tests(geograsp_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
   PROPERTIES TIMEOUT 300)  # a hang fails instead of stalling CI
 

@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 
 #include "geograsp/config.hpp"
 #include "geograsp/errors.hpp"
 #include "geograsp/frames.hpp"
 #include "geograsp/io.hpp"
 #include "geograsp/json.hpp"
+#include "geograsp/truth.hpp"
 
 namespace cli {
 
@@ -54,6 +56,16 @@ CloudRun run_cloud(const std::string& path, const geograsp::Settings& settings, 
                   result.points, result.objects.size(), with_grasp, result.times.total_ms, load_ms);
     run.summary = line;
     if (extend) extend(result, run.doc);
+    const std::string truth = geograsp::truth_path_for(path);
+    std::error_code ec;
+    if (settings.truth.enabled && std::filesystem::exists(truth, ec)) {
+      try {
+        run.doc["truth"] = geograsp::score_against_truth(truth, loaded.cloud, result, settings);
+      } catch (const geograsp::Error& e) {
+        run.warnings.push_back(std::string("ground truth not used: ") + e.what());
+        run.doc["truth"] = {{"error", e.what()}};
+      }
+    }
     if (!labels_out.empty()) geograsp::write_labelled_pcd(labels_out, loaded.cloud, result.labels);
   } catch (const geograsp::Error& e) {
     const auto* input = dynamic_cast<const geograsp::InputError*>(&e);

@@ -262,12 +262,33 @@ void SummaryBuilder::add(const json& record) {
   const std::string name = record.value("name", std::string("-"));
   overall_.add(record);
   by_name_[name].add(record);
+  if (record.contains("truth") && record["truth"].contains("objects"))
+    for (const json& t : record["truth"]["objects"]) {
+      for (const std::string& key : {std::string("(all)"), t.value("category", std::string("-"))}) {
+        TruthStats& ts = truth_[key];
+        ++ts.objects;
+        ts.recalled += t.value("recalled", false);
+        ts.succeeded += t.value("success", false);
+      }
+    }
 }
 
 json SummaryBuilder::summary() const {
   json names = json::object();
   for (const auto& [name, stats] : by_name_) names[name] = stats.to_json();
-  return {{"overall", overall_.to_json()}, {"by_name", names}};
+  json out = {{"overall", overall_.to_json()}, {"by_name", names}};
+  if (truth_.empty()) return out;
+  auto block = [](const TruthStats& t) {
+    return json{{"objects", t.objects},
+                {"success_rate", round6(double(t.succeeded) / double(t.objects))},
+                {"segmentation_recall", round6(double(t.recalled) / double(t.objects))}};
+  };
+  json by_category = json::object();
+  for (const auto& [cat, t] : truth_)
+    if (cat != "(all)") by_category[cat] = block(t);
+  out["truth"] = block(truth_.at("(all)"));
+  out["truth"]["by_category"] = by_category;
+  return out;
 }
 
 }  // namespace geograsp

@@ -65,6 +65,10 @@ class SummaryBuilder {
   };
   Stats overall_;
   std::map<std::string, Stats> by_name_;
+  struct TruthStats {
+    std::size_t objects = 0, recalled = 0, succeeded = 0;
+  };
+  std::map<std::string, TruthStats> truth_;  // by category
 };
 
 }  // namespace geograsp

@@ -103,6 +103,15 @@ struct ArmSettings {
   double margin_weight = 1.0;    ///< cost = norm(q - rest) - margin_weight x smallest joint-limit margin
 };
 
+/// Scoring against ground truth (CLOUD.truth.json beside the cloud).
+struct TruthSettings {
+  bool enabled = true;                 ///< score when a truth file is found
+  double mu = 0.5;                     ///< friction coefficient: cone half-angle atan(mu)
+  double com_max_distance_m = 0.03;    ///< the contact line must pass this near the true centre of mass
+  double table_clearance_m = 0.005;    ///< contacts nearer the table than this are on the resting face
+  double min_iou = 0.5;                ///< a true object is recalled by a segment with at least this IoU
+};
+
 struct OutputSettings {
   bool timings = true;  ///< per-stage timings in the JSON (off for byte-identical output)
 };
@@ -115,6 +124,7 @@ struct Settings {
   GraspSettings grasp;
   HandSettings hand;
   ArmSettings arm;
+  TruthSettings truth;
   OutputSettings output;
 };
 
@@ -291,6 +301,17 @@ void for_each_param(S& s, F&& f) {
     ParamSpec{"rad", "Arm-angle sampling step inside each exact feasible interval (then refined).", 0.001, 1});
   f("arm.margin_weight", s.arm.margin_weight,
     ParamSpec{"", "Solution cost = norm(q - reference) - this x the smallest joint-limit margin (rad).", 0, 100});
+  f("truth.enabled", s.truth.enabled,
+    ParamSpec{"", "Score each object against CLOUD.truth.json when it sits beside the cloud (geograsp-synth)."});
+  f("truth.mu", s.truth.mu,
+    ParamSpec{"", "Friction coefficient: a contact is antipodal when its true normal is within atan(mu) of the line.",
+              0, 10});
+  f("truth.com_max_distance_m", s.truth.com_max_distance_m,
+    ParamSpec{"m", "The contact line must pass at most this far from the true centre of mass.", 0, 1});
+  f("truth.table_clearance_m", s.truth.table_clearance_m,
+    ParamSpec{"m", "A contact nearer the true table plane than this is on the face the object rests on.", 0, 1});
+  f("truth.min_iou", s.truth.min_iou,
+    ParamSpec{"", "A true object counts as segmented (recall) when a found object overlaps it with this IoU.", 0, 1});
   f("output.timings", s.output.timings,
     ParamSpec{"", "Write per-stage timings; off gives byte-identical output for the same input."});
 }

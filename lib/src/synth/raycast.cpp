@@ -1,5 +1,7 @@
 #include "geograsp/synth/raycast.hpp"
 
+#include <algorithm>
+
 #include <cmath>
 #include <limits>
 
@@ -79,13 +81,65 @@ Eigen::Isometry3d look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& tar
   return T;
 }
 
-double intersect(const Shape& s, const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
+double intersect(const Shape& s, const Eigen::Vector3d& o, const Eigen::Vector3d& d, Eigen::Vector3d* normal) {
+  double t = kMiss;
   switch (s.kind) {
-    case ShapeKind::box: return hit_box(s.size_m / 2, o, d);
-    case ShapeKind::cylinder: return hit_cylinder(s.size_m, o, d);
-    case ShapeKind::ellipsoid: return hit_ellipsoid(s.size_m, o, d);
+    case ShapeKind::box: t = hit_box(s.size_m / 2, o, d); break;
+    case ShapeKind::cylinder: t = hit_cylinder(s.size_m, o, d); break;
+    case ShapeKind::ellipsoid: t = hit_ellipsoid(s.size_m, o, d); break;
+    case ShapeKind::mesh: {
+      Eigen::Vector3d n;
+      t = s.mesh ? s.mesh->intersect(o, d, n) : kMiss;
+      if (t > 0 && normal) *normal = n;
+      return t;
+    }
   }
-  return kMiss;
+  if (t > 0 && normal) surface_distance(s, o + t * d, normal);
+  return t;
+}
+
+double surface_distance(const Shape& s, const Eigen::Vector3d& p, Eigen::Vector3d* normal) {
+  const Eigen::Vector3d h = s.size_m / 2;
+  auto sdf = [&](const Eigen::Vector3d& q) -> double {
+    switch (s.kind) {
+      case ShapeKind::box: {
+        const Eigen::Vector3d e = q.cwiseAbs() - h;
+        const double outside = e.cwiseMax(0.0).norm();
+        return outside > 0 ? outside : e.maxCoeff();
+      }
+      case ShapeKind::cylinder: {
+        const double r = std::hypot(q.x() / h.x(), q.y() / h.y());
+        const double radial = (r - 1.0) * std::min(h.x(), h.y());
+        const double axial = std::abs(q.z()) - h.z();
+        if (radial > 0 || axial > 0) return std::hypot(std::max(radial, 0.0), std::max(axial, 0.0));
+        return std::max(radial, axial);
+      }
+      case ShapeKind::ellipsoid: {
+        const double k0 = q.cwiseQuotient(h).norm(), k1 = q.cwiseQuotient(h.cwiseProduct(h)).norm();
+        return k1 > 0 ? k0 * (k0 - 1.0) / k1 : -h.minCoeff();
+      }
+      case ShapeKind::mesh: break;
+    }
+    return 0.0;
+  };
+  if (s.kind == ShapeKind::mesh) {
+    Eigen::Vector3d n(0, 0, 1);
+    const double d = s.mesh ? s.mesh->distance(p, n) : std::numeric_limits<double>::infinity();
+    if (normal) *normal = n;
+    return d;
+  }
+  const double d = sdf(p);
+  if (normal) {
+    const double e = 1e-5;
+    Eigen::Vector3d g;
+    for (int a = 0; a < 3; ++a) {
+      Eigen::Vector3d dp = Eigen::Vector3d::Zero();
+      dp[a] = e;
+      g[a] = sdf(p + dp) - sdf(p - dp);
+    }
+    *normal = g.norm() > 0 ? Eigen::Vector3d(g.normalized()) : Eigen::Vector3d(0, 0, 1);
+  }
+  return d;
 }
 
 Cloud render(const Camera& cam, const std::vector<Shape>& shapes, const Table* table) {

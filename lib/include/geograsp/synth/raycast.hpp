@@ -3,13 +3,15 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <memory>
 #include <vector>
 
 #include "geograsp/cloud.hpp"
+#include "geograsp/synth/mesh.hpp"
 
 namespace geograsp::synth {
 
-enum class ShapeKind { box, cylinder, ellipsoid };
+enum class ShapeKind { box, cylinder, ellipsoid, mesh };
 
 struct Shape {
   ShapeKind kind = ShapeKind::box;
@@ -17,6 +19,7 @@ struct Shape {
   /// (elliptic when they differ) and height along local z; ellipsoid: diameters.
   Eigen::Vector3d size_m = Eigen::Vector3d::Constant(0.1);
   Eigen::Isometry3d T_world_shape = Eigen::Isometry3d::Identity();
+  std::shared_ptr<const Mesh> mesh;  ///< kind mesh: triangles in the shape frame
 };
 
 /// A pinhole camera; the default intrinsics are those of a 640x480 Kinect-class sensor.
@@ -41,7 +44,14 @@ Eigen::Isometry3d look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& tar
 /// ray hits nothing, with labels 0 (none), 1 (table), 2 + k (shape k).
 Cloud render(const Camera& camera, const std::vector<Shape>& shapes, const Table* table);
 
-/// Distance along the unit ray (origin o, direction d, shape frame) to the shape, or a negative value.
-double intersect(const Shape& shape, const Eigen::Vector3d& o, const Eigen::Vector3d& d);
+/// Distance along the unit ray (origin o, direction d, shape frame) to the shape, or a negative value;
+/// with `normal`, the outward unit normal there (shape frame).
+double intersect(const Shape& shape, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                 Eigen::Vector3d* normal = nullptr);
+
+/// Distance from p (shape frame) to the shape's surface (exact for boxes and
+/// meshes, close for cylinders and ellipsoids), negative inside for primitives;
+/// with `normal`, the outward unit normal of the nearest surface.
+double surface_distance(const Shape& shape, const Eigen::Vector3d& p, Eigen::Vector3d* normal = nullptr);
 
 }  // namespace geograsp::synth

@@ -1,0 +1,197 @@
+// geograsp-synth: the bundled object set and scenes, rendered by a virtual
+// depth camera with their ground truth (README, "Bundled object set").
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "geograsp/errors.hpp"
+#include "geograsp/io.hpp"
+#include "geograsp/synth/objects.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace geograsp::synth;
+using Eigen::Vector3d;
+using geograsp::Cloud;
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct Options {
+  std::string out, meshes;
+  std::uint64_t seed = 1;
+  bool no_noise = false;
+  int count = 500;
+};
+
+const ObjectModel& find(const std::vector<ObjectModel>& cat, const std::string& name) {
+  for (const ObjectModel& o : cat)
+    if (o.name == name) return o;
+  throw geograsp::Error("no object named " + name);
+}
+
+void write(const std::string& dir, const std::string& name, const Camera& cam, const Cloud& cloud,
+           const std::vector<Placed>& objects, const Table& table, const Sensor& sensor, const std::string& meshes) {
+  fs::create_directories(dir);
+  geograsp::write_labelled_pcd(dir + "/" + name + ".pcd", cloud, cloud.labels);
+  // Lexically, so that the same layout anywhere (or through a symlink) gives the same file.
+  const std::string rel =
+      meshes.empty()
+          ? ""
+          : fs::absolute(meshes).lexically_normal().lexically_relative(fs::absolute(dir).lexically_normal()).string();
+  geograsp::write_file_atomically(dir + "/" + name + ".truth.json",
+                                  truth_json(cam, objects, table, sensor, rel).dump(1) + "\n");
+}
+
+Sensor sensor_of(const Options& o, std::uint64_t salt) {
+  Sensor s;
+  s.enabled = !o.no_noise;
+  s.seed = o.seed * 1000003u + salt;
+  return s;
+}
+
+// The 27 objects of Table 1 (and the meshes) in their resting poses, seen from
+// beside the robot about 1 m away, 40 degrees above the table.
+int objects(const Options& o) {
+  const std::vector<ObjectModel> cat = catalogue(o.meshes);
+  const Table table;
+  std::uint64_t salt = 0;
+  int n = 0;
+  for (const ObjectModel& m : cat)
+    for (const Pose& p : resting_poses(m)) {
+      Camera cam = side_camera({0, 0, 0.04}, 1.1, 40 * kPi / 180);
+      const std::vector<Placed> placed = {{&m, p.T_world_object, p.name}};
+      const Sensor sensor = sensor_of(o, ++salt);
+      const Cloud full = render_scene(cam, placed, table, sensor);
+      const Cloud cloud = crop_to_objects(full, cam, 64, 12);  // a table ring of 2 cm or more
+      write(o.out, m.name + "_" + p.name, cam, cloud, placed, table, sensor, o.meshes);
+      ++n;
+    }
+  std::printf("%d clouds in %s\n", n, o.out.c_str());
+  return 0;
+}
+
+struct Item {
+  const char* name;
+  const char* pose;
+  double x, y, yaw_deg;
+};
+
+// Clear-the-table scenes like the paper's Table 2, and a 10-object scene.
+int scenes(const Options& o) {
+  const std::vector<ObjectModel> cat = catalogue(o.meshes);
+  const Table table;
+  struct Spec {
+    const char* name;
+    std::vector<Item> items;
+    double distance, elevation_deg;
+    bool top;
+  };
+  const std::vector<Spec> specs = {
+      {"clear_5",
+       {{"milk", "standing", -0.16, 0.04, 30}, {"coke", "standing", -0.02, -0.06, 0}, {"apple", "standing", 0.12, 0.08, 0},
+        {"sponge", "on_back", 0.17, -0.07, 10}, {"mug", "standing", -0.04, 0.13, 60}},
+       0.85, 45, false},
+      {"clear_6_touching",  // the juice touches the chips, the salt touches the wardrobe
+       {{"chips", "lying_x", -0.08, 0.0, 0}, {"juice", "standing", -0.08, 0.0615, 0}, {"pink_ball", "standing", 0.16, -0.06, 0},
+        {"wardrobe", "standing", 0.08, 0.12, 0}, {"salt", "standing", 0.1525, 0.12, 0}, {"horn", "standing", -0.2, 0.14, 20}},
+       0.85, 45, false},
+      {"clear_7",
+       {{"cracker_box", "standing", -0.2, 0.08, 15}, {"tomato_soup_can", "standing", -0.05, -0.08, 0},
+        {"mustard_bottle", "standing", 0.08, 0.1, -20}, {"toothpaste", "on_back", 0.15, -0.08, 5},
+        {"bunny", "standing", -0.02, 0.06, 40}, {"twisted", "lying_x", 0.22, 0.06, 90}, {"football", "standing", -0.2, -0.1, 0}},
+       0.85, 45, false},
+      {"clear_5_top",
+       {{"milk", "standing", -0.16, 0.04, 30}, {"coke", "standing", -0.02, -0.06, 0}, {"apple", "standing", 0.12, 0.08, 0},
+        {"sponge", "on_back", 0.17, -0.07, 10}, {"mug", "standing", -0.04, 0.13, 60}},
+       0.8, 90, true},
+      {"ten_objects",
+       {{"milk", "standing", -0.2, 0.1, 20}, {"coke", "standing", -0.08, 0.14, 0}, {"apple", "standing", 0.04, 0.13, 0},
+        {"sponge", "on_back", 0.17, 0.12, 10}, {"mug", "standing", -0.2, -0.05, 60}, {"salt", "standing", -0.07, -0.02, 0},
+        {"juice", "on_side", 0.06, 0.0, 20}, {"pink_ball", "standing", 0.2, -0.02, 0},
+        {"master_chef_can", "standing", -0.12, -0.14, 0}, {"pencil_holder", "standing", 0.08, -0.13, 30}},
+       0.8, 50, false},
+  };
+  std::uint64_t salt = 1000;
+  for (const Spec& spec : specs) {
+    std::vector<Placed> placed;
+    for (const Item& it : spec.items) {
+      const ObjectModel& m = find(cat, it.name);
+      for (const Pose& p : resting_poses(m)) {
+        if (p.name != it.pose) continue;
+        const Eigen::Matrix3d R =
+            Eigen::AngleAxisd(it.yaw_deg * kPi / 180, Vector3d::UnitZ()).toRotationMatrix() * p.T_world_object.linear();
+        placed.push_back({&m, rest(m, R, it.x, it.y), it.pose});
+      }
+    }
+    Camera cam = spec.top ? top_camera({0, 0, 0.0}, spec.distance)
+                          : side_camera({0, 0.02, 0.04}, spec.distance, spec.elevation_deg * kPi / 180);
+    const Sensor sensor = sensor_of(o, ++salt);
+    const Cloud full = render_scene(cam, placed, table, sensor);
+    const Cloud cloud = crop_to_objects(full, cam, 30, 25);
+    write(o.out, spec.name, cam, cloud, placed, table, sensor, o.meshes);
+  }
+  std::printf("%zu scenes in %s\n", specs.size(), o.out.c_str());
+  return 0;
+}
+
+// Isolated objects without the table (as recorded datasets store them):
+// OUT/<name>/<number>/cloud.pcd, for batch benchmarks.
+int dataset(const Options& o) {
+  const std::vector<ObjectModel> cat = catalogue(o.meshes);
+  const Table table;
+  std::mt19937_64 rng(o.seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int i = 0; i < o.count; ++i) {
+    const ObjectModel& m = cat[std::size_t(rng() % cat.size())];
+    const std::vector<Pose> poses = resting_poses(m);
+    const Pose& p = poses[std::size_t(rng() % poses.size())];
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(2 * kPi * u(rng), Vector3d::UnitZ()).toRotationMatrix() * p.T_world_object.linear();
+    const std::vector<Placed> placed = {{&m, rest(m, R), p.name}};
+    Camera cam = side_camera({0, 0, 0.04}, 0.8 + 0.4 * u(rng), (30 + 30 * u(rng)) * kPi / 180);
+    Sensor sensor = sensor_of(o, std::uint64_t(i));
+    const Cloud full = render_scene(cam, placed, table, sensor);
+    Cloud object;
+    for (std::size_t k = 0; k < full.size(); ++k)
+      if (full.labels[k] >= 2) object.points.push_back(full.points[k]), object.labels.push_back(full.labels[k]);
+    object.width = std::uint32_t(object.points.size()), object.height = 1;
+    char folder[32];
+    std::snprintf(folder, sizeof folder, "%06d", i);
+    const std::string dir = o.out + "/" + m.name + "/" + folder;
+    fs::create_directories(dir);
+    geograsp::write_labelled_pcd(dir + "/cloud.pcd", object, object.labels);
+  }
+  std::printf("%d clouds in %s\n", o.count, o.out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"geograsp-synth: the bundled object set, rendered with ground truth", "geograsp-synth"};
+  app.require_subcommand(1);
+  Options o;
+  auto add = [&](CLI::App* c) {
+    c->add_option("OUTDIR", o.out, "Output folder")->required();
+    c->add_option("--meshes", o.meshes, "Folder of the YCB meshes (data/samples/meshes); none: primitives only");
+    c->add_option("--seed", o.seed, "Noise seed (and object choice for dataset)");
+    c->add_flag("--no-noise", o.no_noise, "Exact depths: no noise, quantization or dropouts");
+  };
+  CLI::App* obj = app.add_subcommand("objects", "The 27 objects of the paper's Table 1 (+ meshes) in their poses");
+  CLI::App* sc = app.add_subcommand("scenes", "Clear-the-table scenes and the 10-object scene");
+  CLI::App* ds = app.add_subcommand("dataset", "Isolated objects without table, OUT/<name>/<n>/cloud.pcd");
+  add(obj), add(sc), add(ds);
+  ds->add_option("--count", o.count, "Clouds to render")->check(CLI::Range(1, 1000000));
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (*obj) return objects(o);
+    if (*sc) return scenes(o);
+    if (*ds) return dataset(o);
+  } catch (const geograsp::Error& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+  return 2;
+}
