@@ -145,17 +145,25 @@ int dataset(const Options& o) {
   std::mt19937_64 rng(o.seed);
   std::uniform_real_distribution<double> u(0, 1);
   for (int i = 0; i < o.count; ++i) {
-    const ObjectModel& m = cat[std::size_t(rng() % cat.size())];
-    const std::vector<Pose> poses = resting_poses(m);
-    const Pose& p = poses[std::size_t(rng() % poses.size())];
-    const Eigen::Matrix3d R = Eigen::AngleAxisd(2 * kPi * u(rng), Vector3d::UnitZ()).toRotationMatrix() * p.T_world_object.linear();
-    const std::vector<Placed> placed = {{&m, rest(m, R), p.name}};
-    Camera cam = side_camera({0, 0, 0.04}, 0.8 + 0.4 * u(rng), (30 + 30 * u(rng)) * kPi / 180);
-    Sensor sensor = sensor_of(o, std::uint64_t(i));
-    const Cloud full = render_scene(cam, placed, table, sensor);
+    // Redrawn until the object has 2,000-5,000 points (the paper's object sizes).
+    const ObjectModel* model = nullptr;
     Cloud object;
-    for (std::size_t k = 0; k < full.size(); ++k)
-      if (full.labels[k] >= 2) object.points.push_back(full.points[k]), object.labels.push_back(full.labels[k]);
+    for (int attempt = 0; attempt < 50; ++attempt) {
+      const ObjectModel& m = cat[std::size_t(rng() % cat.size())];
+      const std::vector<Pose> poses = resting_poses(m);
+      const Pose& p = poses[std::size_t(rng() % poses.size())];
+      const Eigen::Matrix3d R =
+          Eigen::AngleAxisd(2 * kPi * u(rng), Vector3d::UnitZ()).toRotationMatrix() * p.T_world_object.linear();
+      const std::vector<Placed> placed = {{&m, rest(m, R), p.name}};
+      Camera cam = side_camera({0, 0, 0.04}, 0.6 + 0.6 * u(rng), (30 + 30 * u(rng)) * kPi / 180);
+      const Cloud full = render_scene(cam, placed, table, sensor_of(o, std::uint64_t(i)));
+      object = Cloud{};
+      for (std::size_t k = 0; k < full.size(); ++k)
+        if (full.labels[k] >= 2) object.points.push_back(full.points[k]), object.labels.push_back(full.labels[k]);
+      model = &m;
+      if (object.points.size() >= 2000 && object.points.size() <= 5000) break;
+    }
+    const ObjectModel& m = *model;
     object.width = std::uint32_t(object.points.size()), object.height = 1;
     char folder[32];
     std::snprintf(folder, sizeof folder, "%06d", i);
