@@ -8,6 +8,7 @@ add_library(geograsp
   src/geometry.cpp
   src/spatial_grid.cpp
   src/kdtree.cpp
+  src/view_knn.cpp
   src/crop.cpp
   src/table.cpp
   src/clusters.cpp

@@ -21,6 +21,7 @@
 #include "geograsp/table.hpp"
 #include "helpers.hpp"
 #include "kdtree.hpp"
+#include "view_knn.hpp"
 
 using namespace geograsp;
 
@@ -354,4 +355,62 @@ TEST_CASE("k-d tree neighbours equal brute force", "[stages]") {
   const detail::KdTree small(std::vector<Vec3>(3, Vec3::Zero()));
   small.nearest_distances(Vec3::Zero(), 10, got);
   CHECK(got == std::vector<double>{0, 0, 0});
+}
+
+TEST_CASE("image-plane grid neighbours equal the k-d tree's, or decline", "[stages]") {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-0.1f, 0.1f);
+  auto check = [&](const std::vector<Vec3>& pts, bool all_answered) {
+    REQUIRE(detail::ViewGrid::usable(pts));
+    const detail::ViewGrid grid(pts);
+    const detail::KdTree tree(pts);
+    std::vector<double> a, b;
+    std::size_t declined = 0;
+    for (std::size_t q = 0; q < pts.size(); q += 3)
+      for (std::size_t k : {1u, 8u, 51u}) {
+        tree.nearest_distances(pts[q], k, b);
+        if (!grid.nearest_distances(pts[q], k, a)) {
+          ++declined;
+          continue;
+        }
+        REQUIRE(a == b);
+      }
+    if (all_answered) CHECK(declined == 0);
+  };
+  // A surface seen from 1 m, with duplicates and a line.
+  std::vector<Vec3> pts;
+  for (int i = 0; i < 3000; ++i) pts.push_back(Vec3(u(rng), u(rng), 1 + 0.1f * u(rng)));
+  for (int i = 0; i < 200; ++i) pts.push_back(pts[std::size_t(i)]);
+  for (int i = 0; i < 100; ++i) pts.push_back(Vec3(0.05f, u(rng), 1));
+  check(pts, true);
+  // Far-flung outliers, points near the camera and far off axis: still exact.
+  pts.push_back(Vec3(40, -30, 2));
+  pts.push_back(Vec3(0.001f, 0, 0.06f));
+  pts.push_back(Vec3(-3, 3, 0.5f));
+  check(pts, false);
+  // A real object.
+  const test::Run run = test::run_file(test::sample("osd_learn33.pcd"), {"hand.enabled=false"});
+  std::vector<Vec3> object;
+  for (std::uint32_t i : run.result.objects.at(1).indices) object.push_back(run.loaded.cloud.points[i]);
+  check(object, true);
+  CHECK_FALSE(detail::ViewGrid::usable({Vec3(0, 0, 1), Vec3(0, 0, 0.01f)}));  // too near the camera
+}
+
+TEST_CASE("one thread or two: the same result", "[stages]") {
+  for (const std::string name : {"osd_learn33.pcd", "osd_learn40.pcd"}) {
+    const test::Run one = test::run_file(test::sample(name), {"compute.threads=1", "output.timings=false"});
+    const test::Run two = test::run_file(test::sample(name), {"compute.threads=2", "output.timings=false"});
+    REQUIRE(one.result.objects.size() == two.result.objects.size());
+    for (std::size_t k = 0; k < one.result.objects.size(); ++k) {
+      const auto &a = one.result.objects[k], &b = two.result.objects[k];
+      CHECK(a.indices == b.indices);
+      REQUIRE(a.grasps.size() == b.grasps.size());
+      for (std::size_t g = 0; g < a.grasps.size(); ++g) {
+        CHECK(a.grasps[g].contacts == b.grasps[g].contacts);
+        CHECK(a.grasps[g].score.rank == b.grasps[g].score.rank);
+        CHECK(a.grasps[g].arm->grasp.q == b.grasps[g].arm->grasp.q);
+      }
+    }
+    CHECK(one.result.pick_order == two.result.pick_order);
+  }
 }

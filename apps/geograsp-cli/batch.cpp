@@ -172,7 +172,10 @@ int run_batch(const BatchOptions& opt) {
     return kExitInput;
   }
   const json config = geograsp::to_json(settings);
-  const std::string id = geograsp::config_id(config);
+  json results_config = config;
+  results_config.erase("compute");  // threads do not change results
+  const std::string id = geograsp::config_id(results_config);
+  if (opt.jobs > 1 && settings.compute.threads == 0) settings.compute.threads = 1;  // parallel over clouds instead
 
   // This shard's share: every N-th input, by position in the expanded list.
   std::vector<std::size_t> mine;

@@ -9,6 +9,7 @@
 #include "geograsp/crop.hpp"
 #include "geograsp/outliers.hpp"
 #include "geograsp/surface.hpp"
+#include "parallel.hpp"
 
 namespace geograsp {
 namespace {
@@ -203,17 +204,20 @@ SceneResult compute_grasps(const Cloud& cloud, const CameraFrame& frame, const S
     clusters.push_back(cropped);
   out.times.clusters_ms = ms_since(t);
 
-  // 4-9. Each object.
+  // 4-9. Each object (in parallel: objects are independent).
   t = Clock::now();
-  for (std::size_t k = 0; k < clusters.size(); ++k) {
+  out.objects.resize(clusters.size());
+  detail::parallel_for(clusters.size(), int(s.compute.threads), [&](std::size_t k) {
     std::vector<Vec3> object;
     object.reserve(clusters[k].size());
     for (std::uint32_t i : clusters[k]) object.push_back(pts[i]);
-    ObjectResult o = grasp_object(object, out.table_normal, s.grasp);
+    out.objects[k] = grasp_object(object, out.table_normal, s.grasp);
+  });
+  for (std::size_t k = 0; k < clusters.size(); ++k) {
+    ObjectResult& o = out.objects[k];
     o.id = int(k);
     o.indices = std::move(clusters[k]);
     for (std::uint32_t i : o.indices) out.labels[i] = std::uint32_t(2 + k);
-    out.objects.push_back(std::move(o));
   }
   out.times.objects_ms = ms_since(t);
 
@@ -224,15 +228,18 @@ SceneResult compute_grasps(const Cloud& cloud, const CameraFrame& frame, const S
     const Eigen::Isometry3d T_base_camera = to_isometry(s.arm.T_base_camera);
     const Eigen::Isometry3d T_palm_flange = to_isometry(s.hand.T_flange_palm).inverse();
     const IkOptions ik{s.arm.rest_rad, s.arm.psi_step_rad, s.arm.margin_weight};
+    std::vector<std::pair<ObjectResult*, Grasp*>> grasps;
     for (ObjectResult& o : out.objects)
-      for (Grasp& g : o.grasps) {
-        const HandPose& h = g.hand.emplace(hand_pose(g.contacts, o.axis.axis, out.table_normal, s.hand));
-        if (!s.arm.enabled) continue;
-        g.arm = plan_arm(arm,
-                         {T_base_camera * h.T_camera_pregrasp * T_palm_flange, T_base_camera * h.T_camera_palm * T_palm_flange,
-                          T_base_camera * h.T_camera_lift * T_palm_flange},
-                         ik);
-      }
+      for (Grasp& g : o.grasps) grasps.emplace_back(&o, &g);
+    detail::parallel_for(grasps.size(), int(s.compute.threads), [&](std::size_t i) {
+      Grasp& g = *grasps[i].second;
+      const HandPose& h = g.hand.emplace(hand_pose(g.contacts, grasps[i].first->axis.axis, out.table_normal, s.hand));
+      if (!s.arm.enabled) return;
+      g.arm = plan_arm(arm,
+                       {T_base_camera * h.T_camera_pregrasp * T_palm_flange, T_base_camera * h.T_camera_palm * T_palm_flange,
+                        T_base_camera * h.T_camera_lift * T_palm_flange},
+                       ik);
+    });
   }
   out.times.targets_ms = ms_since(t);
 

@@ -112,6 +112,10 @@ struct TruthSettings {
   double min_iou = 0.5;                ///< a true object is recalled by a segment with at least this IoU
 };
 
+struct ComputeSettings {
+  std::int64_t threads = 0;  ///< objects (and grasps) in parallel; 0: one thread per core
+};
+
 struct OutputSettings {
   bool timings = true;  ///< per-stage timings in the JSON (off for byte-identical output)
 };
@@ -125,6 +129,7 @@ struct Settings {
   HandSettings hand;
   ArmSettings arm;
   TruthSettings truth;
+  ComputeSettings compute;
   OutputSettings output;
 };
 
@@ -312,6 +317,10 @@ void for_each_param(S& s, F&& f) {
     ParamSpec{"m", "A contact nearer the true table plane than this is on the face the object rests on.", 0, 1});
   f("truth.min_iou", s.truth.min_iou,
     ParamSpec{"", "A true object counts as segmented (recall) when a found object overlaps it with this IoU.", 0, 1});
+  f("compute.threads", s.compute.threads,
+    ParamSpec{"", "Threads for the objects of one cloud (0: one per core); the output is the same for any count. "
+                  "batch -j N above 1 runs each cloud on one thread.",
+              0, 1024});
   f("output.timings", s.output.timings,
     ParamSpec{"", "Write per-stage timings; off gives byte-identical output for the same input."});
 }

@@ -1,0 +1,97 @@
+#include "view_knn.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace geograsp::detail {
+namespace {
+constexpr double kMinDepth = 0.05;
+}
+
+bool ViewGrid::usable(const std::vector<Vec3>& points) {
+  for (const Vec3& p : points)
+    if (!is_finite(p) || !(p.z() >= kMinDepth)) return false;
+  return !points.empty();
+}
+
+void ViewGrid::cell_of(const Vec3& p, double& u, double& v) const {
+  u = f_ * double(p.x()) / double(p.z()) - u0_;
+  v = f_ * double(p.y()) / double(p.z()) - v0_;
+}
+
+ViewGrid::ViewGrid(const std::vector<Vec3>& points) : pts_(points) {
+  // Image-plane extent, and a scale giving about one point per cell of the
+  // extent's area (capped so that outliers cannot make the grid large).
+  double a0 = 1e300, a1 = -1e300, b0 = 1e300, b1 = -1e300;
+  for (const Vec3& p : points) {
+    const double a = double(p.x()) / double(p.z()), b = double(p.y()) / double(p.z());
+    a0 = std::min(a0, a), a1 = std::max(a1, a), b0 = std::min(b0, b), b1 = std::max(b1, b);
+  }
+  const double n = double(points.size());
+  const double area = std::max((a1 - a0) * (b1 - b0), 1e-12);
+  f_ = std::sqrt(n / area);
+  const double max_cells = 4.0 * n + 1024.0;
+  if ((a1 - a0) * f_ + 1 > 65536 || (b1 - b0) * f_ + 1 > 65536 || ((a1 - a0) * f_ + 1) * ((b1 - b0) * f_ + 1) > max_cells)
+    f_ = std::min(f_, std::sqrt(max_cells / std::max(((a1 - a0) + 1e-9) * ((b1 - b0) + 1e-9), 1e-12)) * 0.5);
+  u0_ = f_ * a0, v0_ = f_ * b0;
+  w_ = std::max(1, int(std::floor((a1 - a0) * f_)) + 1);
+  h_ = std::max(1, int(std::floor((b1 - b0) * f_)) + 1);
+  start_.assign(std::size_t(w_) * std::size_t(h_) + 1, 0);
+  std::vector<std::uint32_t> cell(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    double u, v;
+    cell_of(points[i], u, v);
+    const int cu = std::clamp(int(u), 0, w_ - 1), cv = std::clamp(int(v), 0, h_ - 1);
+    cell[i] = std::uint32_t(cv * w_ + cu);
+    ++start_[cell[i] + 1];
+  }
+  for (std::size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
+  order_.resize(points.size());
+  std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
+  for (std::size_t i = 0; i < points.size(); ++i) order_[fill[cell[i]]++] = std::uint32_t(i);
+}
+
+bool ViewGrid::nearest_distances(const Vec3& q, std::size_t k, std::vector<double>& out) const {
+  out.clear();
+  if (k == 0) return true;
+  double u, v;
+  cell_of(q, u, v);
+  const int cu = std::clamp(int(u), 0, w_ - 1), cv = std::clamp(int(v), 0, h_ - 1);
+  const double z = double(q.z()), slope = 1.0 + std::max(std::abs(double(q.x())), std::abs(double(q.y()))) / z;
+  const Eigen::Vector3d qd = q.cast<double>();
+  int r = std::max(1, int(std::ceil(std::sqrt(double(k)))) / 2 + 1);
+  for (;;) {
+    out.clear();
+    const int u_lo = std::max(0, cu - r), u_hi = std::min(w_ - 1, cu + r);
+    const int v_lo = std::max(0, cv - r), v_hi = std::min(h_ - 1, cv + r);
+    const bool whole = u_lo == 0 && v_lo == 0 && u_hi == w_ - 1 && v_hi == h_ - 1;
+    for (int y = v_lo; y <= v_hi; ++y) {
+      const std::size_t row = std::size_t(y) * std::size_t(w_);
+      for (std::uint32_t j = start_[row + std::size_t(u_lo)]; j < start_[row + std::size_t(u_hi) + 1]; ++j)
+        out.push_back((pts_[order_[j]].cast<double>() - qd).squaredNorm());
+    }
+    if (out.size() >= k || whole) {
+      const std::size_t m = std::min(k, out.size());
+      std::nth_element(out.begin(), out.begin() + std::ptrdiff_t(m - 1), out.end());
+      const double dk = std::sqrt(out[m - 1]);
+      if (whole) {
+        out.resize(m);
+        std::sort(out.begin(), out.end());
+        return true;
+      }
+      if (dk >= z - kMinDepth / 2) return false;  // the ball reaches the camera: no bound
+      const double reach = f_ * dk * slope / (z - dk);
+      if (reach <= double(r)) {
+        out.resize(m);
+        std::sort(out.begin(), out.end());
+        return true;
+      }
+      if (reach > 4096) return false;
+      r = int(std::ceil(reach)) + 1;
+    } else {
+      r *= 2;
+    }
+  }
+}
+
+}  // namespace geograsp::detail

@@ -1,0 +1,35 @@
+// Exact k-nearest-neighbour distances for camera-frame clouds, on a grid over
+// the image plane (x/z, y/z). A 3D ball of radius d around p projects into a
+// window of at most f d (1 + max(|x|,|y|)/z) / (z - d) cells around p's cell, so
+// once the k-th distance found in a window is small enough for that window to
+// hold its ball, the answer is exact. Surfaces seen by a camera fill this grid
+// evenly, so each query reads about a hundred points, wherever they are.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "geograsp/cloud.hpp"
+
+namespace geograsp::detail {
+
+class ViewGrid {
+ public:
+  /// Usable when every point is finite and at least 5 cm in front of the camera.
+  static bool usable(const std::vector<Vec3>& points);
+  explicit ViewGrid(const std::vector<Vec3>& points);
+
+  /// As KdTree::nearest_distances: the k smallest squared distances (q itself
+  /// included when it is one of the points), ascending, in double. False when
+  /// the grid cannot answer for this q exactly (the caller falls back).
+  bool nearest_distances(const Vec3& q, std::size_t k, std::vector<double>& out) const;
+
+ private:
+  const std::vector<Vec3>& pts_;
+  double f_ = 1, u0_ = 0, v0_ = 0;
+  int w_ = 1, h_ = 1;
+  std::vector<std::uint32_t> start_, order_;  // points of cell c: order_[start_[c] .. start_[c+1])
+  void cell_of(const Vec3& p, double& u, double& v) const;
+};
+
+}  // namespace geograsp::detail
