@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "batch.hpp"
+#include "bench.hpp"
 #include "common.hpp"
 #include "geograsp/config.hpp"
 #include "geograsp/errors.hpp"
@@ -226,6 +227,14 @@ int main(int argc, char** argv) {
   merge->add_option("-o,--output", m.output, "Also write all records, sorted by input index, into one file");
   merge->add_flag("-q,--quiet", m.quiet, "No summary table on stderr");
 
+  BenchOptions bo;
+  CLI::App* bench = app.add_subcommand("bench", "Per-stage medians on the samples, per-object cost, scaling");
+  bench->add_option("--samples", bo.samples, "The samples folder (default data/samples)");
+  bench->add_option("--repeat", bo.repeat, "Runs per measurement (median)")->check(CLI::Range(1, 1000));
+  bench->add_option("--scale-threads", bo.scale_threads, "Threads for the scaling series")->check(CLI::Range(1, 64));
+  bench->add_option("-c,--config", bo.settings.config_file, "JSON configuration file");
+  bench->add_option("--set", bo.settings.overrides, "Override one value: key=value")->allow_extra_args(false);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -240,6 +249,7 @@ int main(int argc, char** argv) {
     if (*config) return run_config(markdown, profile);
     if (*batch) return run_batch(b);
     if (*merge) return run_merge(m);
+    if (*bench) return run_bench(bo);
   } catch (const std::exception& e) {
     spdlog::error("internal error: {}", e.what());
     return kExitInput;

@@ -96,8 +96,9 @@ struct ArmSettings {
   std::array<double, 4> link_lengths_m = {0.317, 0.450, 0.480, 0.070};  ///< d_bs, d_se, d_ew, d_wt
   std::array<double, 7> joint_min_rad = {-3.08923, -1.58825, -3.03687, -2.39110, -4.45059, -2.87979, -4.45059};
   std::array<double, 7> joint_max_rad = {3.08923, 1.58825, 3.03687, 2.39110, 4.45059, 2.87979, 4.45059};
-  /// Camera 0.4 m to the arm's right, 0.6 m above its base, looking along the base's x, 37 deg down.
-  Mat4 T_base_camera = {0, -0.6018150, 0.7986355, 0.1, -1, 0, 0, -0.4, 0, -0.7986355, -0.6018150, 0.6, 0, 0, 0, 1};
+  /// Camera 0.3 m to the arm's left, 0.9 m above its base, turned 30 deg towards its front, 37 deg down.
+  Mat4 T_base_camera = {-0.5, -0.5211871, 0.6916386, 0.0, -0.8660254, 0.3009075, -0.3993178, 0.3,
+                        0.0,  -0.7986355, -0.6018150, 0.9, 0,          0,         0,          1};
   std::array<double, 7> rest_rad = {0.0, 0.5236, 0.0, 1.5708, 0.0, 1.0472, 0.0};
   double psi_step_rad = 0.0873;  ///< arm-angle sampling step inside the feasible intervals
   double margin_weight = 1.0;    ///< cost = norm(q - rest) - margin_weight x smallest joint-limit margin
@@ -298,8 +299,8 @@ void for_each_param(S& s, F&& f) {
   f("arm.T_base_camera", s.arm.T_base_camera,
     ParamSpec{"m",
               "Camera pose in the arm's base frame (row-major 4x4, maps camera coordinates into the base frame); "
-              "the default puts the camera beside the arm (0.4 m to its right, 0.6 m up, looking along the base's x, 37 deg down), "
-              "as in the paper's Figure 1."});
+              "the default puts the camera beside the arm (0.3 m to its left, 0.9 m up, turned 30 deg towards the arm's "
+              "front, 37 deg down), as in the paper's Figure 1."});
   f("arm.rest_rad", s.arm.rest_rad,
     ParamSpec{"rad", "Rest posture: of all solutions of the grasp, the one nearest this wins."});
   f("arm.psi_step_rad", s.arm.psi_step_rad,

@@ -1,0 +1,178 @@
+// geograsp-cli bench: per-stage medians on the shipped and bundled scenes, the
+// per-object cost, loading, and a scaling series (README, "Speed").
+#include "bench.hpp"
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <thread>
+#include <string>
+#include <vector>
+
+#include "geograsp/errors.hpp"
+#include "geograsp/frames.hpp"
+#include "geograsp/io.hpp"
+#include "geograsp/json.hpp"
+#include "geograsp/pipeline.hpp"
+#include "geograsp/synth/objects.hpp"
+
+namespace cli {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+double peak_rss_mb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_maxrss) / 1024.0;
+}
+
+struct Row {
+  std::string name;
+  std::size_t points = 0, objects = 0, object_points = 0;
+  double load = 0, table = 0, clusters = 0, objects_ms = 0, targets = 0, total = 0;
+};
+
+Row measure(const std::string& name, const geograsp::Cloud& cloud, const geograsp::CameraFrame& frame,
+            geograsp::Settings s, int threads, int repeat) {
+  s.compute.threads = threads;
+  std::vector<double> table, clusters, objects, targets, total;
+  Row row{name, cloud.size()};
+  for (int r = 0; r < repeat; ++r) {
+    const geograsp::SceneResult res = geograsp::compute_grasps(cloud, frame, s);
+    table.push_back(res.times.table_ms), clusters.push_back(res.times.clusters_ms);
+    objects.push_back(res.times.objects_ms), targets.push_back(res.times.targets_ms);
+    total.push_back(res.times.total_ms);
+    row.objects = res.objects.size();
+    row.object_points = 0;
+    for (const auto& o : res.objects) row.object_points += o.indices.size();
+  }
+  row.table = median(table), row.clusters = median(clusters), row.objects_ms = median(objects);
+  row.targets = median(targets), row.total = median(total);
+  return row;
+}
+
+void print_header() {
+  std::printf("%-34s %7s %4s %7s %7s %7s %8s %8s %8s %8s\n", "cloud", "points", "obj", "objpts", "load", "table",
+              "clusters", "objects", "targets", "total");
+}
+void print(const Row& r) {
+  std::printf("%-34s %7zu %4zu %7zu %7.1f %7.1f %8.1f %8.1f %8.1f %8.1f\n", r.name.c_str(), r.points, r.objects,
+              r.object_points, r.load, r.table, r.clusters, r.objects_ms, r.targets, r.total);
+}
+
+std::vector<std::string> clouds_in(const std::string& dir) {
+  std::vector<std::string> out;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.path().extension() == ".pcd") out.push_back(e.path().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace
+
+int run_bench(const BenchOptions& opt) {
+  geograsp::Settings base;
+  try {
+    base = load_settings(opt.settings);
+  } catch (const geograsp::Error& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitInput;
+  }
+  const std::string root = opt.samples;
+  std::printf("geograsp %s bench: medians of %d runs, milliseconds; %u cores\n", geograsp::kVersion, opt.repeat,
+              std::max(1u, std::thread::hardware_concurrency()));
+
+  // Scenes: loading, then the method in memory on 1 and 2 threads.
+  for (int threads : {1, 2}) {
+    std::printf("\nscenes, %d thread%s (total: cloud in memory to results; load is separate)\n", threads,
+                threads > 1 ? "s" : "");
+    print_header();
+    std::vector<std::string> files = clouds_in(root + "/real");
+    for (const std::string& f : clouds_in(root + "/scenes")) files.push_back(f);
+    for (const std::string& f : files) {
+      if (f.find("haf_") != std::string::npos) continue;  // need their own configurations
+      std::vector<double> loads;
+      geograsp::LoadedCloud loaded;
+      for (int r = 0; r < opt.repeat; ++r) {
+        const auto t0 = Clock::now();
+        loaded = geograsp::read_cloud(f, {base.input.max_points});
+        loads.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+      }
+      Row row = measure(fs::path(f).parent_path().filename().string() + "/" + fs::path(f).stem().string(),
+                        loaded.cloud, geograsp::camera_frame(loaded, base.input), base, threads, opt.repeat);
+      row.load = median(loads);
+      print(row);
+    }
+  }
+
+  // One object of 2-5k points after segmentation, through ranking (the paper's Table 3 measure).
+  {
+    std::vector<double> per_object;
+    std::size_t points = 0, n = 0;
+    for (const std::string& f : clouds_in(root + "/objects")) {
+      const geograsp::LoadedCloud loaded = geograsp::read_cloud(f);
+      geograsp::Settings s = base;
+      s.hand.enabled = false;
+      const geograsp::SceneResult res = geograsp::compute_grasps(loaded.cloud, geograsp::CameraFrame{}, s);
+      for (const auto& o : res.objects) {
+        if (o.indices.size() < 2000 || o.indices.size() > 5000) continue;
+        std::vector<geograsp::Vec3> pts;
+        for (std::uint32_t i : o.indices) pts.push_back(loaded.cloud.points[i]);
+        std::vector<double> t;
+        for (int r = 0; r < opt.repeat; ++r) t.push_back(geograsp::grasp_object(pts, res.table_normal, s.grasp).time_ms);
+        per_object.push_back(median(t));
+        points += pts.size(), ++n;
+      }
+    }
+    std::printf("\none object after segmentation, through ranking: %zu objects of 2,000-5,000 points (mean %.0f): "
+                "median %.2f ms, max %.2f ms\n",
+                n, n ? double(points) / double(n) : 0.0, median(per_object),
+                per_object.empty() ? 0.0 : *std::max_element(per_object.begin(), per_object.end()));
+  }
+
+  // Scaling: scene size (camera resolution) and number of objects.
+  {
+    using namespace geograsp::synth;
+    const std::vector<ObjectModel> cat = catalogue("");
+    auto scene = [&](int objects, int width) {
+      std::vector<Placed> placed;
+      for (int k = 0; k < objects; ++k) {
+        const ObjectModel& m = cat[std::size_t(k) % cat.size()];
+        const double x = -0.25 + 0.125 * (k % 5), y = -0.15 + 0.1 * (k / 5);
+        placed.push_back({&m, rest(m, resting_poses(m)[0].T_world_object.linear(), x, y), "standing"});
+      }
+      Camera cam = side_camera({0, 0.05, 0.04}, 0.9, 0.8);
+      const double scale = double(width) / 640.0;
+      cam.width = width, cam.height = width * 3 / 4;
+      cam.fx *= scale, cam.fy *= scale, cam.cx = (cam.width - 1) / 2.0, cam.cy = (cam.height - 1) / 2.0;
+      Table table;
+      table.size_x_m = 1.6, table.size_y_m = 1.2;
+      return render_scene(cam, placed, table, Sensor{});
+    };
+    std::printf("\nscaling, %d thread(s) (rendered: the Table 1 objects in rows on a table, 0.9 m away)\n",
+                opt.scale_threads);
+    print_header();
+    for (int width : {160, 320, 480, 640})
+      print(measure("size: 10 objects, " + std::to_string(width) + " px wide", scene(10, width), {}, base,
+                    opt.scale_threads, opt.repeat));
+    for (int objects : {1, 5, 10, 20})
+      print(measure("objects: " + std::to_string(objects) + ", 640 px", scene(objects, 640), {}, base,
+                    opt.scale_threads, opt.repeat));
+  }
+  std::printf("\npeak resident memory of this run: %.1f MB\n", peak_rss_mb());
+  return kExitOk;
+}
+
+}  // namespace cli
