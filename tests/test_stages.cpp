@@ -376,6 +376,22 @@ TEST_CASE("image-plane grid neighbours equal the k-d tree's, or decline", "[stag
         REQUIRE(a == b);
       }
     if (all_answered) CHECK(declined == 0);
+    // The outlier filter's sums (visited cell by cell, with carried bounds): bit for bit the k-d tree's.
+    std::vector<double> sums;
+    std::vector<char> answered;
+    grid.neighbour_distance_sums(50, sums, answered);
+    std::size_t unanswered = 0;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      if (!answered[i]) {
+        ++unanswered;
+        continue;
+      }
+      tree.nearest_distances(pts[i], 51, b);
+      double sum = 0;
+      for (std::size_t j = 1; j < b.size(); ++j) sum += std::sqrt(b[j]);
+      REQUIRE(sums[i] == sum);
+    }
+    if (all_answered) CHECK(unanswered == 0);
   };
   // A surface seen from 1 m, with duplicates and a line.
   std::vector<Vec3> pts;

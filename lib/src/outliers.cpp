@@ -19,16 +19,21 @@ std::vector<std::uint32_t> remove_statistical_outliers(const std::vector<Vec3>& 
 
   // Camera-frame clouds: the image-plane grid (exact, and about 10 times
   // faster); anything else, or a query the grid cannot bound: the k-d tree.
-  std::optional<detail::ViewGrid> view;
-  if (detail::ViewGrid::usable(points)) view.emplace(points);
-  std::optional<detail::KdTree> tree;
   std::vector<double> mean_distance(n);
+  std::vector<char> answered(n, 0);
+  if (detail::ViewGrid::usable(points)) {
+    const detail::ViewGrid view(points);
+    view.neighbour_distance_sums(k, mean_distance, answered);
+  }
+  std::optional<detail::KdTree> tree;
   std::vector<double> d2;
   for (std::size_t i = 0; i < n; ++i) {
-    if (!view || !view->nearest_distances(points[i], k + 1, d2)) {
-      if (!tree) tree.emplace(points);
-      tree->nearest_distances(points[i], k + 1, d2);  // the point itself comes first, at distance 0
+    if (answered[i]) {
+      mean_distance[i] /= double(k);
+      continue;
     }
+    if (!tree) tree.emplace(points);
+    tree->nearest_distances(points[i], k + 1, d2);  // the point itself comes first, at distance 0
     double sum = 0.0;
     for (std::size_t j = 1; j < d2.size(); ++j) sum += std::sqrt(d2[j]);
     mean_distance[i] = sum / double(k);

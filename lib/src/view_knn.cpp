@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace geograsp::detail {
 namespace {
@@ -92,6 +93,82 @@ bool ViewGrid::nearest_distances(const Vec3& q, std::size_t k, std::vector<doubl
       r *= 2;
     }
   }
+}
+
+void ViewGrid::neighbour_distance_sums(std::size_t k, std::vector<double>& sums, std::vector<char>& answered) const {
+  const std::size_t n = pts_.size(), m = k + 1;
+  sums.assign(n, 0.0);
+  answered.assign(n, 0);
+  // Coordinates in double, in cell order: contiguous reads.
+  std::vector<double> xs(n), ys(n), zs(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    const Vec3& p = pts_[order_[j]];
+    xs[j] = p.x(), ys[j] = p.y(), zs[j] = p.z();
+  }
+  std::vector<double> cand;
+  int r = 1;
+  double cutoff = 0;  // squared-distance bound carried over from the previous query (0: none yet)
+  for (int cv = 0; cv < h_; ++cv)
+    for (int cu = 0; cu < w_; ++cu) {
+      const std::size_t cell = std::size_t(cv) * std::size_t(w_) + std::size_t(cu);
+      for (std::uint32_t jq = start_[cell]; jq < start_[cell + 1]; ++jq) {
+        const double qx = xs[jq], qy = ys[jq], qz = zs[jq];
+        const double slope = 1.0 + std::max(std::abs(qx), std::abs(qy)) / qz;
+        bool done = false;
+        for (int attempt = 0; attempt < 8 && !done; ++attempt) {
+          cand.clear();
+          const int u_lo = std::max(0, cu - r), u_hi = std::min(w_ - 1, cu + r);
+          const int v_lo = std::max(0, cv - r), v_hi = std::min(h_ - 1, cv + r);
+          const bool whole = u_lo == 0 && v_lo == 0 && u_hi == w_ - 1 && v_hi == h_ - 1;
+          const double c = cutoff > 0 ? cutoff : std::numeric_limits<double>::infinity();
+          for (int y = v_lo; y <= v_hi; ++y) {
+            const std::size_t row = std::size_t(y) * std::size_t(w_);
+            const std::uint32_t e = start_[row + std::size_t(u_hi) + 1];
+            for (std::uint32_t j = start_[row + std::size_t(u_lo)]; j < e; ++j) {
+              const double dx = xs[j] - qx, dy = ys[j] - qy, dz = zs[j] - qz;
+              const double d2 = dx * dx + dy * dy + dz * dz;
+              if (d2 <= c) cand.push_back(d2);
+            }
+          }
+          if (cand.size() < m) {
+            if (whole && cutoff == 0) {  // fewer points than m in all: every one of them
+              std::sort(cand.begin(), cand.end());
+              double sum = 0;
+              for (std::size_t i = 1; i < cand.size(); ++i) sum += std::sqrt(cand[i]);
+              sums[order_[jq]] = sum, answered[order_[jq]] = 1;
+              done = true;
+            } else if (cutoff > 0) {
+              cutoff = 0;  // the carried bound was too tight: read the window in full
+            } else {
+              r = std::min(2 * r, 4096);
+            }
+            continue;
+          }
+          std::nth_element(cand.begin(), cand.begin() + std::ptrdiff_t(m - 1), cand.end());
+          const double dk = std::sqrt(cand[m - 1]);
+          if (!whole) {
+            if (dk >= qz - kMinDepth / 2) break;  // the ball reaches the camera: the k-d tree answers
+            const double reach = f_ * dk * slope / (qz - dk);
+            if (reach > double(r)) {
+              if (reach > 4096) break;
+              r = int(std::ceil(reach)) + 1;
+              cutoff = 0;
+              continue;
+            }
+          }
+          cand.resize(m);
+          std::sort(cand.begin(), cand.end());
+          double sum = 0;
+          for (std::size_t i = 1; i < m; ++i) sum += std::sqrt(cand[i]);
+          sums[order_[jq]] = sum, answered[order_[jq]] = 1;
+          // The next query is a neighbour: start from this radius and bound (with room).
+          r = std::max(1, int(std::ceil(f_ * dk * slope / (qz - dk))) + 1);
+          cutoff = 1.5 * cand[m - 1];
+          done = true;
+        }
+        if (!done) cutoff = 0;
+      }
+    }
 }
 
 }  // namespace geograsp::detail

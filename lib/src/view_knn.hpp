@@ -24,6 +24,14 @@ class ViewGrid {
   /// the grid cannot answer for this q exactly (the caller falls back).
   bool nearest_distances(const Vec3& q, std::size_t k, std::vector<double>& out) const;
 
+  /// For every point i: the sum of the square roots of its k + 1 smallest
+  /// squared distances but the first (itself), summed in ascending order, as
+  /// remove_statistical_outliers does with the k-d tree; answered[i] is false
+  /// where the grid could not bound the query. Visits the points cell by cell
+  /// and starts each query from its neighbour's radius: a few comparisons per
+  /// candidate.
+  void neighbour_distance_sums(std::size_t k, std::vector<double>& sums, std::vector<char>& answered) const;
+
  private:
   const std::vector<Vec3>& pts_;
   double f_ = 1, u0_ = 0, v0_ = 0;
