@@ -357,25 +357,14 @@ TEST_CASE("k-d tree neighbours equal brute force", "[stages]") {
   CHECK(got == std::vector<double>{0, 0, 0});
 }
 
-TEST_CASE("image-plane grid neighbours equal the k-d tree's, or decline", "[stages]") {
+TEST_CASE("image-plane grid k-NN sums equal the k-d tree's, or decline", "[stages]") {
   std::mt19937 rng(11);
   std::uniform_real_distribution<float> u(-0.1f, 0.1f);
   auto check = [&](const std::vector<Vec3>& pts, bool all_answered) {
     REQUIRE(detail::ViewGrid::usable(pts));
     const detail::ViewGrid grid(pts);
     const detail::KdTree tree(pts);
-    std::vector<double> a, b;
-    std::size_t declined = 0;
-    for (std::size_t q = 0; q < pts.size(); q += 3)
-      for (std::size_t k : {1u, 8u, 51u}) {
-        tree.nearest_distances(pts[q], k, b);
-        if (!grid.nearest_distances(pts[q], k, a)) {
-          ++declined;
-          continue;
-        }
-        REQUIRE(a == b);
-      }
-    if (all_answered) CHECK(declined == 0);
+    std::vector<double> b;
     // The outlier filter's sums (visited cell by cell, with carried bounds): bit for bit the k-d tree's.
     std::vector<double> sums;
     std::vector<char> answered;

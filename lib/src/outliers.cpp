@@ -17,8 +17,8 @@ std::vector<std::uint32_t> remove_statistical_outliers(const std::vector<Vec3>& 
   std::iota(all.begin(), all.end(), 0u);
   if (k == 0 || n < k + 1) return all;
 
-  // Camera-frame clouds: the image-plane grid (exact, and about 10 times
-  // faster); anything else, or a query the grid cannot bound: the k-d tree.
+  // Camera-frame clouds: the image-plane grid (exact, about twice as fast);
+  // anything else, or a query the grid cannot bound: the k-d tree.
   std::vector<double> mean_distance(n);
   std::vector<char> answered(n, 0);
   if (detail::ViewGrid::usable(points)) {

@@ -52,49 +52,6 @@ ViewGrid::ViewGrid(const std::vector<Vec3>& points) : pts_(points) {
   for (std::size_t i = 0; i < points.size(); ++i) order_[fill[cell[i]]++] = std::uint32_t(i);
 }
 
-bool ViewGrid::nearest_distances(const Vec3& q, std::size_t k, std::vector<double>& out) const {
-  out.clear();
-  if (k == 0) return true;
-  double u, v;
-  cell_of(q, u, v);
-  const int cu = std::clamp(int(u), 0, w_ - 1), cv = std::clamp(int(v), 0, h_ - 1);
-  const double z = double(q.z()), slope = 1.0 + std::max(std::abs(double(q.x())), std::abs(double(q.y()))) / z;
-  const Eigen::Vector3d qd = q.cast<double>();
-  int r = std::max(1, int(std::ceil(std::sqrt(double(k)))) / 2 + 1);
-  for (;;) {
-    out.clear();
-    const int u_lo = std::max(0, cu - r), u_hi = std::min(w_ - 1, cu + r);
-    const int v_lo = std::max(0, cv - r), v_hi = std::min(h_ - 1, cv + r);
-    const bool whole = u_lo == 0 && v_lo == 0 && u_hi == w_ - 1 && v_hi == h_ - 1;
-    for (int y = v_lo; y <= v_hi; ++y) {
-      const std::size_t row = std::size_t(y) * std::size_t(w_);
-      for (std::uint32_t j = start_[row + std::size_t(u_lo)]; j < start_[row + std::size_t(u_hi) + 1]; ++j)
-        out.push_back((pts_[order_[j]].cast<double>() - qd).squaredNorm());
-    }
-    if (out.size() >= k || whole) {
-      const std::size_t m = std::min(k, out.size());
-      std::nth_element(out.begin(), out.begin() + std::ptrdiff_t(m - 1), out.end());
-      const double dk = std::sqrt(out[m - 1]);
-      if (whole) {
-        out.resize(m);
-        std::sort(out.begin(), out.end());
-        return true;
-      }
-      if (dk >= z - kMinDepth / 2) return false;  // the ball reaches the camera: no bound
-      const double reach = f_ * dk * slope / (z - dk);
-      if (reach <= double(r)) {
-        out.resize(m);
-        std::sort(out.begin(), out.end());
-        return true;
-      }
-      if (reach > 4096) return false;
-      r = int(std::ceil(reach)) + 1;
-    } else {
-      r *= 2;
-    }
-  }
-}
-
 void ViewGrid::neighbour_distance_sums(std::size_t k, std::vector<double>& sums, std::vector<char>& answered) const {
   const std::size_t n = pts_.size(), m = k + 1;
   sums.assign(n, 0.0);

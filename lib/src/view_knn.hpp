@@ -1,4 +1,4 @@
-// Exact k-nearest-neighbour distances for camera-frame clouds, on a grid over
+// Exact k-nearest-neighbour distance sums for camera-frame clouds, on a grid over
 // the image plane (x/z, y/z). A 3D ball of radius d around p projects into a
 // window of at most f d (1 + max(|x|,|y|)/z) / (z - d) cells around p's cell, so
 // once the k-th distance found in a window is small enough for that window to
@@ -18,11 +18,6 @@ class ViewGrid {
   /// Usable when every point is finite and at least 5 cm in front of the camera.
   static bool usable(const std::vector<Vec3>& points);
   explicit ViewGrid(const std::vector<Vec3>& points);
-
-  /// As KdTree::nearest_distances: the k smallest squared distances (q itself
-  /// included when it is one of the points), ascending, in double. False when
-  /// the grid cannot answer for this q exactly (the caller falls back).
-  bool nearest_distances(const Vec3& q, std::size_t k, std::vector<double>& out) const;
 
   /// For every point i: the sum of the square roots of its k + 1 smallest
   /// squared distances but the first (itself), summed in ascending order, as
