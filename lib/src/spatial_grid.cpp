@@ -28,8 +28,10 @@ SpatialGrid::Coords SpatialGrid::coords_of(const Vec3& p) const {
   return {clamp_cell(p.x() * inv_cell_), clamp_cell(p.y() * inv_cell_), clamp_cell(p.z() * inv_cell_)};
 }
 
+// Fibonacci hashing: the product's top bits depend on every bit of the key.
+// (Middle bits would ignore x, the key's top field, and chain whole rows of cells.)
 std::size_t SpatialGrid::slot_of(std::uint64_t key) const {
-  return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 20) & mask_;
+  return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> shift_);
 }
 
 SpatialGrid::SpatialGrid(const std::vector<Vec3>& points, const std::vector<std::uint32_t>& indices, float cell_m)
@@ -54,8 +56,10 @@ SpatialGrid::SpatialGrid(const std::vector<Vec3>& points, const std::vector<std:
   start_.push_back(std::uint32_t(n));
 
   std::size_t capacity = 16;
-  while (capacity < 2 * coords_.size()) capacity <<= 1;
+  int bits = 4;
+  while (capacity < 2 * coords_.size()) capacity <<= 1, ++bits;
   mask_ = capacity - 1;
+  shift_ = 64 - bits;
   table_.assign(capacity, -1);
   for (std::size_t c = 0; c < coords_.size(); ++c) {
     std::size_t s = slot_of(pack(coords_[c]));

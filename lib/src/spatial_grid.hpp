@@ -37,6 +37,7 @@ class SpatialGrid {
   std::vector<Vec3> points_;            // coordinates of each slot
   std::vector<std::int32_t> table_;     // open-addressing hash of cell coordinates -> cell, -1 empty
   std::uint64_t mask_ = 0;
+  int shift_ = 60;  // 64 - log2(table size)
 
   std::size_t slot_of(std::uint64_t key) const;
   Coords coords_of(const Vec3& p) const;
