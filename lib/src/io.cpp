@@ -1,4 +1,6 @@
 #include <lzf.h>
+#include <fcntl.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -12,11 +14,41 @@
 
 namespace geograsp {
 
-LoadedCloud parse_cloud(const std::string& bytes, const std::string& name, const ReadLimits& limits) {
+namespace {
+
+LoadedCloud parse_view(std::string_view bytes, const std::string& name, const ReadLimits& limits) {
   if (bytes.empty()) throw InputError(name, "empty file");
   if (bytes.compare(0, 4, "ply\n") == 0 || bytes.compare(0, 5, "ply\r\n") == 0)
     return detail::parse_ply(bytes, name, limits);
   return detail::parse_pcd(bytes, name, limits);
+}
+
+// The file's pages mapped read-only and faulted in by one call (MAP_POPULATE):
+// no copy, and no page fault per 4 kB as the parser walks it.
+class MappedFile {
+ public:
+  MappedFile(const std::string& path, std::size_t size) : size_(size) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) throw InputError(path, std::string("cannot open: ") + std::strerror(errno));
+    data_ = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+    const int err = errno;
+    ::close(fd);
+    if (data_ == MAP_FAILED) throw InputError(path, std::string("cannot map: ") + std::strerror(err));
+  }
+  ~MappedFile() { ::munmap(data_, size_); }
+  MappedFile(const MappedFile&) = delete;
+  MappedFile& operator=(const MappedFile&) = delete;
+  std::string_view view() const { return {static_cast<const char*>(data_), size_}; }
+
+ private:
+  void* data_ = nullptr;
+  std::size_t size_ = 0;
+};
+
+}  // namespace
+
+LoadedCloud parse_cloud(const std::string& bytes, const std::string& name, const ReadLimits& limits) {
+  return parse_view(bytes, name, limits);
 }
 
 LoadedCloud read_cloud(const std::string& path, const ReadLimits& limits) {
@@ -30,12 +62,8 @@ LoadedCloud read_cloud(const std::string& path, const ReadLimits& limits) {
   if (std::int64_t(st.st_size) > max_bytes)
     throw InputError(path, "file of " + std::to_string(st.st_size) + " bytes is larger than any cloud of " +
                                std::to_string(limits.max_points) + " points (input.max_points)");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, std::string("cannot open: ") + std::strerror(errno));
-  std::string bytes(std::size_t(st.st_size), '\0');
-  in.read(bytes.data(), std::streamsize(bytes.size()));
-  if (std::size_t(in.gcount()) != bytes.size()) throw InputError(path, "read error");
-  return parse_cloud(bytes, path, limits);
+  const MappedFile file(path, std::size_t(st.st_size));
+  return parse_view(file.view(), path, limits);
 }
 
 void write_file_atomically(const std::string& path, const std::string& text) {

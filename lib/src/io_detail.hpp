@@ -14,8 +14,8 @@
 
 namespace geograsp::detail {
 
-LoadedCloud parse_pcd(const std::string& bytes, const std::string& name, const ReadLimits& limits);
-LoadedCloud parse_ply(const std::string& bytes, const std::string& name, const ReadLimits& limits);
+LoadedCloud parse_pcd(std::string_view bytes, const std::string& name, const ReadLimits& limits);
+LoadedCloud parse_ply(std::string_view bytes, const std::string& name, const ReadLimits& limits);
 
 /// Splits on spaces and tabs.
 inline std::vector<std::string_view> split_words(std::string_view line) {
@@ -32,7 +32,7 @@ inline std::vector<std::string_view> split_words(std::string_view line) {
 }
 
 /// Reads lines of a header from `pos`, stripping "\r"; false at the end of the bytes.
-inline bool next_line(const std::string& bytes, std::size_t& pos, std::string_view& line) {
+inline bool next_line(std::string_view bytes, std::size_t& pos, std::string_view& line) {
   if (pos >= bytes.size()) return false;
   std::size_t end = bytes.find('\n', pos);
   const std::size_t stop = end == std::string::npos ? bytes.size() : end;

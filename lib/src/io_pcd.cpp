@@ -1,6 +1,7 @@
 // PCD reader (ascii, binary, binary_compressed). Every header value is checked
 // against the bytes that follow before anything is allocated.
 #include <lzf.h>
+#include <sys/mman.h>
 
 #include <algorithm>
 #include <cmath>
@@ -34,7 +35,47 @@ std::uint64_t header_uint(const std::string& name, std::string_view key, const s
 
 }  // namespace
 
-LoadedCloud parse_pcd(const std::string& bytes, const std::string& name, const ReadLimits& limits) {
+// Scratch memory faulted in by one call (and in huge pages where the kernel
+// offers them), not zero-filled: the decompressed block is written once.
+class PopulatedBuffer {
+ public:
+  void allocate(std::size_t n) {
+    release();
+    size_ = n;
+    if (n == 0) return;
+    void* p = ::mmap(nullptr, n, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_POPULATE, -1, 0);
+    if (p == MAP_FAILED) throw std::bad_alloc();
+    ::madvise(p, n, MADV_HUGEPAGE);
+    data_ = static_cast<char*>(p);
+  }
+  ~PopulatedBuffer() { release(); }
+  char* data() { return data_; }
+
+ private:
+  void release() {
+    if (data_) ::munmap(data_, size_);
+    data_ = nullptr;
+  }
+  char* data_ = nullptr;
+  std::size_t size_ = 0;
+};
+
+// Fresh large allocations fault once per 4 kB page as they are first written,
+// which costs more than the parsing on a virtual machine: ask for huge pages and
+// fault the range in with one call (both only hints; ignored where unsupported).
+void prefault(void* p, std::size_t bytes) {
+  if (bytes < (std::size_t(1) << 20)) return;
+  const std::size_t page = 4096;
+  const std::uintptr_t lo = (reinterpret_cast<std::uintptr_t>(p) + page - 1) & ~(page - 1);
+  const std::uintptr_t hi = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(page - 1);
+  if (hi <= lo) return;
+  ::madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
+#ifdef MADV_POPULATE_WRITE
+  ::madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_POPULATE_WRITE);
+#endif
+}
+
+LoadedCloud parse_pcd(std::string_view bytes, const std::string& name, const ReadLimits& limits) {
   LoadedCloud out;
   out.path = name;
   std::vector<Field> fields;
@@ -161,7 +202,7 @@ LoadedCloud parse_pcd(const std::string& bytes, const std::string& name, const R
   const auto* base = reinterpret_cast<const unsigned char*>(bytes.data()) + pos;
 
   // Where field f of point i lives, for the two binary layouts.
-  std::string decompressed;
+  PopulatedBuffer decompressed;
   const unsigned char* block = base;
   bool columns = false;  // binary_compressed stores each field as a column
   if (data == "binary") {
@@ -183,7 +224,7 @@ LoadedCloud parse_pcd(const std::string& bytes, const std::string& name, const R
     if (std::uint64_t(uncompressed) > std::uint64_t(compressed) * 90 + 1024)
       fail(name, "corrupted: " + std::to_string(compressed) + " compressed bytes cannot unpack to " +
                      std::to_string(uncompressed));
-    decompressed.resize(uncompressed);
+    decompressed.allocate(uncompressed);
     const unsigned int got = lzf_decompress(base + 8, compressed, decompressed.data(), uncompressed);
     if (got != uncompressed) fail(name, "corrupted: the compressed block does not decompress");
     block = reinterpret_cast<const unsigned char*>(decompressed.data());
@@ -191,9 +232,14 @@ LoadedCloud parse_pcd(const std::string& bytes, const std::string& name, const R
   }
 
   Cloud& c = out.cloud;
-  c.points.resize(n);
-  if (frgb) c.rgba.resize(n);
-  if (flabel) c.labels.resize(n);
+  auto reserve = [](auto& v, std::size_t count) {
+    v.reserve(count);
+    prefault(v.data(), count * sizeof(v[0]));
+    v.resize(count);
+  };
+  reserve(c.points, n);
+  if (frgb) reserve(c.rgba, n);
+  if (flabel) reserve(c.labels, n);
 
   if (data == "ascii") {
     std::uint64_t values = 0;
@@ -241,9 +287,20 @@ LoadedCloud parse_pcd(const std::string& bytes, const std::string& name, const R
   auto at = [&](const Field& f, std::size_t i) {
     return columns ? block + f.offset * n + i * std::size_t(f.size) * f.count : block + i * point_size + f.offset;
   };
+  // The common case, float x y z: straight copies (column or row stride).
+  const bool floats = fx->size == 4 && fy->size == 4 && fz->size == 4 && fx->type == 'F' && fy->type == 'F' &&
+                      fz->type == 'F';
   for (std::size_t i = 0; i < n; ++i) {
-    c.points[i] = Vec3(float(read_scalar(at(*fx, i), fx->size, 'F')), float(read_scalar(at(*fy, i), fy->size, 'F')),
-                       float(read_scalar(at(*fz, i), fz->size, 'F')));
+    if (floats) {
+      float xyz[3];
+      std::memcpy(&xyz[0], at(*fx, i), 4);
+      std::memcpy(&xyz[1], at(*fy, i), 4);
+      std::memcpy(&xyz[2], at(*fz, i), 4);
+      c.points[i] = Vec3(xyz[0], xyz[1], xyz[2]);
+    } else {
+      c.points[i] = Vec3(float(read_scalar(at(*fx, i), fx->size, 'F')), float(read_scalar(at(*fy, i), fy->size, 'F')),
+                         float(read_scalar(at(*fz, i), fz->size, 'F')));
+    }
     if (frgb) c.rgba[i] = read_bits32(at(*frgb, i));
     if (flabel) {
       const double v = read_scalar(at(*flabel, i), flabel->size, flabel->type);

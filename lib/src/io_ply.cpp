@@ -56,7 +56,7 @@ bool ply_type(std::string_view t, int& size, char& kind) {
 
 }  // namespace
 
-LoadedCloud parse_ply(const std::string& bytes, const std::string& name, const ReadLimits& limits) {
+LoadedCloud parse_ply(std::string_view bytes, const std::string& name, const ReadLimits& limits) {
   LoadedCloud out;
   out.path = name;
   std::size_t pos = 0;
