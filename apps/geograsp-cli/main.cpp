@@ -5,6 +5,8 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <malloc.h>
+
 #include <algorithm>
 #include <thread>
 #include <chrono>
@@ -160,6 +162,12 @@ int run_config(bool markdown, const std::string& hand) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Keep large blocks in the heap once freed: the next cloud (and the next
+  // stage) reuses warm pages instead of faulting fresh ones in, which costs
+  // more than the parsing on virtual machines. Memory stays bounded by the
+  // largest cloud's working set.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
   auto logger = spdlog::stderr_color_mt("geograsp-cli");
   logger->set_pattern("%^%l%$: %v");
   spdlog::set_default_logger(logger);

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include "io_detail.hpp"
 
@@ -34,31 +35,6 @@ std::uint64_t header_uint(const std::string& name, std::string_view key, const s
 }
 
 }  // namespace
-
-// Scratch memory faulted in by one call (and in huge pages where the kernel
-// offers them), not zero-filled: the decompressed block is written once.
-class PopulatedBuffer {
- public:
-  void allocate(std::size_t n) {
-    release();
-    size_ = n;
-    if (n == 0) return;
-    void* p = ::mmap(nullptr, n, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_POPULATE, -1, 0);
-    if (p == MAP_FAILED) throw std::bad_alloc();
-    ::madvise(p, n, MADV_HUGEPAGE);
-    data_ = static_cast<char*>(p);
-  }
-  ~PopulatedBuffer() { release(); }
-  char* data() { return data_; }
-
- private:
-  void release() {
-    if (data_) ::munmap(data_, size_);
-    data_ = nullptr;
-  }
-  char* data_ = nullptr;
-  std::size_t size_ = 0;
-};
 
 // Fresh large allocations fault once per 4 kB page as they are first written,
 // which costs more than the parsing on a virtual machine: ask for huge pages and
@@ -202,7 +178,7 @@ LoadedCloud parse_pcd(std::string_view bytes, const std::string& name, const Rea
   const auto* base = reinterpret_cast<const unsigned char*>(bytes.data()) + pos;
 
   // Where field f of point i lives, for the two binary layouts.
-  PopulatedBuffer decompressed;
+  std::unique_ptr<char[]> decompressed;  // not zero-filled: written once by the decompressor
   const unsigned char* block = base;
   bool columns = false;  // binary_compressed stores each field as a column
   if (data == "binary") {
@@ -224,10 +200,11 @@ LoadedCloud parse_pcd(std::string_view bytes, const std::string& name, const Rea
     if (std::uint64_t(uncompressed) > std::uint64_t(compressed) * 90 + 1024)
       fail(name, "corrupted: " + std::to_string(compressed) + " compressed bytes cannot unpack to " +
                      std::to_string(uncompressed));
-    decompressed.allocate(uncompressed);
-    const unsigned int got = lzf_decompress(base + 8, compressed, decompressed.data(), uncompressed);
+    decompressed.reset(new char[uncompressed]);
+    prefault(decompressed.get(), uncompressed);
+    const unsigned int got = lzf_decompress(base + 8, compressed, decompressed.get(), uncompressed);
     if (got != uncompressed) fail(name, "corrupted: the compressed block does not decompress");
-    block = reinterpret_cast<const unsigned char*>(decompressed.data());
+    block = reinterpret_cast<const unsigned char*>(decompressed.get());
     columns = true;
   }
 
