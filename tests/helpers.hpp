@@ -60,6 +60,22 @@ inline Run run_file(const std::string& path, const std::vector<std::string>& ove
   return r;
 }
 
+/// The PA-10's forward kinematics (T_base_flange) from its DH table, written out
+/// here independently of the library: T_i = Rz(q_i) Tz(d_i) Rx(alpha_i) as the
+/// textbook matrix, d = (d_bs, 0, d_se, 0, d_ew, 0, d_wt).
+inline Eigen::Matrix4d pa10_forward(const std::array<double, 4>& lengths, const std::array<double, 7>& q) {
+  const double h = M_PI / 2, alpha[7] = {-h, h, -h, h, -h, h, 0};
+  const double d[7] = {lengths[0], 0, lengths[1], 0, lengths[2], 0, lengths[3]};
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  for (int i = 0; i < 7; ++i) {
+    const double ct = std::cos(q[i]), st = std::sin(q[i]), ca = std::cos(alpha[i]), sa = std::sin(alpha[i]);
+    Eigen::Matrix4d A;
+    A << ct, -st * ca, st * sa, 0, st, ct * ca, -ct * sa, 0, 0, sa, ca, d[i], 0, 0, 0, 1;
+    T = T * A;
+  }
+  return T;
+}
+
 inline double angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::acos(std::min(1.0, std::abs(a.normalized().dot(b.normalized())))) * 180.0 / M_PI;
 }

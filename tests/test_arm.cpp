@@ -5,29 +5,12 @@
 
 #include "geograsp/arm.hpp"
 #include "geograsp/config.hpp"
+#include "helpers.hpp"
 
 using namespace geograsp;
 using Eigen::Isometry3d;
-using Eigen::Matrix4d;
 
 namespace {
-
-// Standard DH, T = Rz(theta) Tz(d) Tx(a) Rx(alpha), written as the textbook matrix.
-Matrix4d dh(double theta, double d, double a, double alpha) {
-  const double ct = std::cos(theta), st = std::sin(theta), ca = std::cos(alpha), sa = std::sin(alpha);
-  Matrix4d T;
-  T << ct, -st * ca, st * sa, a * ct, st, ct * ca, -ct * sa, a * st, 0, sa, ca, d, 0, 0, 0, 1;
-  return T;
-}
-
-Matrix4d pa10_fk(const std::array<double, 4>& len, const Joints& q) {
-  const double h = M_PI / 2;
-  const double alpha[7] = {-h, h, -h, h, -h, h, 0};
-  const double d[7] = {len[0], 0, len[1], 0, len[2], 0, len[3]};
-  Matrix4d T = Matrix4d::Identity();
-  for (int i = 0; i < 7; ++i) T = T * dh(q[i], d[i], 0, alpha[i]);
-  return T;
-}
 
 ArmModel preset(const std::string& name) {
   Settings s;
@@ -60,7 +43,7 @@ TEST_CASE("forward kinematics of both presets matches the DH table", "[arm]") {
     std::mt19937 rng(7);
     for (int k = 0; k < 1000; ++k) {
       const Joints q = random_joints(arm, rng);
-      CHECK((forward_kinematics(arm, q).matrix() - pa10_fk(s.arm.link_lengths_m, q)).cwiseAbs().maxCoeff() < 1e-12);
+      CHECK((forward_kinematics(arm, q).matrix() - test::pa10_forward(s.arm.link_lengths_m, q)).cwiseAbs().maxCoeff() < 1e-12);
     }
   }
   CHECK(preset("pa10-mhi").d_ew == 0.500);

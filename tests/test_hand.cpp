@@ -140,19 +140,9 @@ Eigen::Matrix4d rows(const nlohmann::json& m) {
   return T;
 }
 
-// The PA-10's forward kinematics from its DH table, written out independently.
+// The independent forward kinematics of tests/helpers.hpp, on the JSON's numbers.
 Eigen::Matrix4d fk(const nlohmann::json& lengths, const nlohmann::json& q) {
-  const double h = M_PI / 2, alpha[7] = {-h, h, -h, h, -h, h, 0};
-  const double d[7] = {lengths[0], 0, lengths[1], 0, lengths[2], 0, lengths[3]};
-  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
-  for (int i = 0; i < 7; ++i) {
-    const double ct = std::cos(q[i].get<double>()), st = std::sin(q[i].get<double>());
-    const double ca = std::cos(alpha[i]), sa = std::sin(alpha[i]);
-    Eigen::Matrix4d A;
-    A << ct, -st * ca, st * sa, 0, st, ct * ca, -ct * sa, 0, 0, sa, ca, d[i], 0, 0, 0, 1;
-    T = T * A;
-  }
-  return T;
+  return test::pa10_forward(lengths.get<std::array<double, 4>>(), q.get<std::array<double, 7>>());
 }
 
 }  // namespace

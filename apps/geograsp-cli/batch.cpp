@@ -143,12 +143,14 @@ std::string summary_table(const json& summary) {
   return o.str();
 }
 
-json summary_document(const geograsp::SummaryBuilder& builder, const json& config, std::size_t inputs) {
+// `configuration` is "config" (batch: the whole configuration) or "config_id" (merge: its fingerprint).
+json summary_document(const geograsp::SummaryBuilder& builder, const char* configuration, const json& config,
+                      std::size_t inputs) {
   json s = builder.summary();
   s["schema"] = "geograsp-summary/1";
   s["generator"] = {{"name", "geograsp"}, {"version", geograsp::kVersion}};
   s["inputs"] = inputs;
-  s["config"] = config;
+  s[configuration] = config;
   return s;
 }
 
@@ -293,7 +295,7 @@ int run_batch(const BatchOptions& opt) {
     return kExitInterrupted;
   }
   try {
-    finish_summary(summary_document(summary, config, mine.size()), opt.summary, opt.quiet);
+    finish_summary(summary_document(summary, "config", config, mine.size()), opt.summary, opt.quiet);
   } catch (const geograsp::Error& e) {
     spdlog::error("{}", e.what());
     return kExitInput;
@@ -350,12 +352,7 @@ int run_merge(const MergeOptions& opt) {
       for (const auto& l : lines) text += l.second + "\n";
       geograsp::write_file_atomically(opt.output, text);
     }
-    json s = summary.summary();
-    s["schema"] = "geograsp-summary/1";
-    s["generator"] = {{"name", "geograsp"}, {"version", geograsp::kVersion}};
-    s["inputs"] = records;
-    s["config_id"] = config;
-    finish_summary(s, opt.summary, opt.quiet);
+    finish_summary(summary_document(summary, "config_id", config, records), opt.summary, opt.quiet);
   } catch (const geograsp::Error& e) {
     spdlog::error("{}", e.what());
     return kExitInput;

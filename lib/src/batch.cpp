@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "geograsp/errors.hpp"
+#include "geograsp/json.hpp"
 #include "geograsp/pipeline.hpp"
 
 namespace geograsp {
@@ -103,12 +104,6 @@ double quantile(std::vector<double> v, double q) {  // linear between order stat
   return v[lo] + (pos - double(lo)) * (v[hi] - v[lo]);
 }
 
-json round6(double v) {
-  if (!std::isfinite(v)) return nullptr;
-  const double r = std::round(v * 1e6) / 1e6;
-  return r == 0.0 ? 0.0 : r;
-}
-
 }  // namespace
 
 std::vector<BatchInput> expand_inputs(const std::vector<std::string>& args) {
@@ -187,13 +182,13 @@ json compare_reference(const SceneResult& r, const ContactPair& ref) {
     if (!largest || o.indices.size() > largest->indices.size()) largest = &o;
   const ContactPair cam = {r.frame.T_camera_cloud * ref[0], r.frame.T_camera_cloud * ref[1]};
   json contacts = json::array();
-  for (const auto& p : cam) contacts.push_back({round6(p.x()), round6(p.y()), round6(p.z())});
+  for (const auto& p : cam) contacts.push_back(json_point(p));
   if (!largest) return {{"contacts", contacts}, {"error", "no object in the cloud"}};
   if (largest->grasps.empty())
     return {{"object", largest->id}, {"contacts", contacts}, {"error", "the largest object has no grasp"}};
   const Grasp& g = largest->grasps.front();
   const ContactPair ours = {g.contacts[0].cast<double>(), g.contacts[1].cast<double>()};
-  return {{"object", largest->id}, {"contacts", contacts}, {"distance_m", round6(contact_distance_m(cam, ours))}};
+  return {{"object", largest->id}, {"contacts", contacts}, {"distance_m", json_number(contact_distance_m(cam, ours))}};
 }
 
 void SummaryBuilder::Stats::add(const json& rec) {
@@ -230,7 +225,7 @@ void SummaryBuilder::Stats::add(const json& rec) {
 }
 
 json SummaryBuilder::Stats::to_json() const {
-  auto mean = [](double sum, std::size_t n) { return n ? round6(sum / double(n)) : json(nullptr); };
+  auto mean = [](double sum, std::size_t n) { return n ? json_number(sum / double(n)) : json(nullptr); };
   json j = {{"clouds", clouds},
             {"failures", failures},
             {"clouds_with_grasp", with_grasp},
@@ -238,18 +233,18 @@ json SummaryBuilder::Stats::to_json() const {
             {"mean_time_ms", mean(time_ms, timed)},
             {"rmse_time_ms", nullptr},
             {"objects", objects},
-            {"objects_ok_share", objects ? round6(double(objects_ok) / double(objects)) : json(nullptr)},
+            {"objects_ok_share", objects ? json_number(double(objects_ok) / double(objects)) : json(nullptr)},
             {"mean_best_rank", mean(rank, ranked)}};
   if (timed) {
     const double m = time_ms / double(timed);
-    j["rmse_time_ms"] = round6(std::sqrt(std::max(0.0, time_ms_sq / double(timed) - m * m)));
+    j["rmse_time_ms"] = json_number(std::sqrt(std::max(0.0, time_ms_sq / double(timed) - m * m)));
   }
   if (!reference_mm.empty() || reference_missing) {
     json r = {{"compared", reference_mm.size()}, {"missing", reference_missing}};
     if (!reference_mm.empty()) {
-      r["median_mm"] = round6(quantile(reference_mm, 0.5));
-      r["p90_mm"] = round6(quantile(reference_mm, 0.9));
-      r["within_10mm"] = round6(double(std::count_if(reference_mm.begin(), reference_mm.end(),
+      r["median_mm"] = json_number(quantile(reference_mm, 0.5));
+      r["p90_mm"] = json_number(quantile(reference_mm, 0.9));
+      r["within_10mm"] = json_number(double(std::count_if(reference_mm.begin(), reference_mm.end(),
                                                      [](double d) { return d <= 10.0; })) /
                                 double(reference_mm.size()));
     }
@@ -280,8 +275,8 @@ json SummaryBuilder::summary() const {
   if (truth_.empty()) return out;
   auto block = [](const TruthStats& t) {
     return json{{"objects", t.objects},
-                {"success_rate", round6(double(t.succeeded) / double(t.objects))},
-                {"segmentation_recall", round6(double(t.recalled) / double(t.objects))}};
+                {"success_rate", json_number(double(t.succeeded) / double(t.objects))},
+                {"segmentation_recall", json_number(double(t.recalled) / double(t.objects))}};
   };
   json by_category = json::object();
   for (const auto& [cat, t] : truth_)

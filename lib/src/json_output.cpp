@@ -9,14 +9,11 @@ namespace {
 
 using nlohmann::json;
 
-// Micro-units: stable text across runs and readable diffs; never NaN.
 json num(double v) {
-  if (!std::isfinite(v)) return nullptr;
-  const double r = std::round(v * 1e6) / 1e6;
-  return r == 0.0 ? 0.0 : r;  // no "-0.0"
+  return json_number(v);
 }
 json vec(const Vec3& v) {
-  return json::array({num(v.x()), num(v.y()), num(v.z())});
+  return json_point(v.cast<double>());
 }
 template <std::size_t N>
 json arr(const std::array<double, N>& a) {
@@ -125,6 +122,16 @@ json object_json(const ObjectResult& o, const Settings& s) {
 }
 
 }  // namespace
+
+json json_number(double v) {
+  if (!std::isfinite(v)) return nullptr;
+  const double r = std::round(v * 1e6) / 1e6;
+  return r == 0.0 ? 0.0 : r;  // no "-0.0"
+}
+
+json json_point(const Eigen::Vector3d& p) {
+  return json::array({json_number(p.x()), json_number(p.y()), json_number(p.z())});
+}
 
 json scene_json(const LoadedCloud& in, const SceneResult& r, const Settings& s) {
   json plane = nullptr;

@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "geograsp/errors.hpp"
+#include "geograsp/json.hpp"
 #include "geograsp/synth/raycast.hpp"
 
 namespace geograsp {
@@ -21,15 +22,6 @@ namespace fs = std::filesystem;
 using Eigen::Isometry3d;
 using Eigen::Vector3d;
 using nlohmann::json;
-
-json num(double v) {
-  if (!std::isfinite(v)) return nullptr;
-  const double r = std::round(v * 1e6) / 1e6;
-  return r == 0.0 ? 0.0 : r;
-}
-json vec(const Vector3d& v) {
-  return {num(v.x()), num(v.y()), num(v.z())};
-}
 
 Isometry3d pose(const json& rows, const std::string& where) {
   if (!rows.is_array() || rows.size() != 4) throw InputError(where, "a transform must be 4 rows of 4 numbers");
@@ -189,7 +181,7 @@ json score_against_truth(const std::string& path, const Cloud& cloud, const Scen
     const TrueObject& t = truth.objects[std::size_t(k)];
     const double iou = double(inter) / double(o.indices.size() + label_points[label] - inter);
     j["name"] = t.name;
-    j["iou"] = num(iou);
+    j["iou"] = json_number(iou);
     if (iou > best_iou[std::size_t(k)]) best_iou[std::size_t(k)] = iou, best_found[std::size_t(k)] = o.id;
     if (o.grasps.empty()) {
       j["grasp"] = nullptr;
@@ -211,12 +203,12 @@ json score_against_truth(const std::string& path, const Cloud& cloud, const Scen
     const bool centred = com_distance <= s.truth.com_max_distance_m;
     const bool off_table = h1 >= s.truth.table_clearance_m && h2 >= s.truth.table_clearance_m;
     const bool ok = antipodal && width && centred && off_table;
-    j["grasp"] = {{"contact_distance_m", {num(d1), num(d2)}},
-                  {"true_normals", {vec(n1), vec(n2)}},
-                  {"normal_angles_rad", {num(a1), num(a2)}},
-                  {"true_extent_m", num(extent)},
-                  {"com_distance_m", num(com_distance)},
-                  {"contact_heights_m", {num(h1), num(h2)}},
+    j["grasp"] = {{"contact_distance_m", {json_number(d1), json_number(d2)}},
+                  {"true_normals", {json_point(n1), json_point(n2)}},
+                  {"normal_angles_rad", {json_number(a1), json_number(a2)}},
+                  {"true_extent_m", json_number(extent)},
+                  {"com_distance_m", json_number(com_distance)},
+                  {"contact_heights_m", {json_number(h1), json_number(h2)}},
                   {"criteria",
                    {{"antipodal", antipodal}, {"width", width}, {"centre_of_mass", centred}, {"off_table", off_table}}},
                   {"success", ok}};
@@ -238,7 +230,7 @@ json score_against_truth(const std::string& path, const Cloud& cloud, const Scen
                        {"name", t.name},
                        {"category", t.category},
                        {"matched_object", best_found[k] >= 0 ? json(best_found[k]) : json(nullptr)},
-                       {"iou", num(best_iou[k])},
+                       {"iou", json_number(best_iou[k])},
                        {"recalled", rec},
                        {"success", ok}});
   }
@@ -246,8 +238,8 @@ json score_against_truth(const std::string& path, const Cloud& cloud, const Scen
   return {{"file", fs::path(path).filename().string()},
           {"objects", objects},
           {"per_object", per_object},
-          {"recall", num(double(recalled) / n)},
-          {"success_rate", num(double(succeeded) / n)}};
+          {"recall", json_number(double(recalled) / n)},
+          {"success_rate", json_number(double(succeeded) / n)}};
 }
 
 }  // namespace geograsp

@@ -17,6 +17,12 @@ inline constexpr const char* kVersion = "0.1.0";
 /// in metres, rounded to the micrometre.
 nlohmann::json scene_json(const LoadedCloud& input, const SceneResult& result, const Settings& settings);
 
+/// A number as every geograsp document writes it: rounded to micro-units (stable
+/// text, readable diffs), null when not finite, never "-0.0".
+nlohmann::json json_number(double v);
+/// [x, y, z], each as json_number().
+nlohmann::json json_point(const Eigen::Vector3d& p);
+
 /// The document of a cloud that could not be processed.
 nlohmann::json error_json(const std::string& path, const std::string& message);
 
