@@ -17,6 +17,8 @@ add_executable(geograsp_tests
   test_batch.cpp
   test_golden.cpp
   test_synth.cpp
+  test_fuzz_corpus.cpp
+  fuzz/targets.cpp
 )
 target_link_libraries(geograsp_tests PRIVATE geograsp geograsp_synth Catch2::Catch2 ${PCL_LIBRARIES})
 target_include_directories(geograsp_tests PRIVATE ${PCL_INCLUDE_DIRS} ${CMAKE_CURRENT_SOURCE_DIR}

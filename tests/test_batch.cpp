@@ -1,10 +1,15 @@
 // Batch scoring: inputs, references, the summary, and geograsp-cli batch/merge end to end.
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <catch2/catch.hpp>
 #include <filesystem>
+#include <chrono>
 #include <fstream>
+#include <random>
 #include <set>
+#include <thread>
 
 #include "geograsp/batch.hpp"
 #include "geograsp/errors.hpp"
@@ -320,4 +325,76 @@ TEST_CASE("cli batch: references beside the clouds and in a manifest", "[batch][
   REQUIRE(m.size() == 1);
   CHECK(m[0]["name"] == "thing");
   CHECK(m[0]["reference"]["distance_m"].get<double>() < 2e-6);
+}
+
+// Issue "hostile input": SIGINT or SIGTERM at any moment of a batch leaves only
+// whole lines, and --resume then gives what an uninterrupted run gives.
+TEST_CASE("cli batch: killed at random moments, then resumed", "[batch][cli][signals]") {
+  test::TempDir box;
+  const std::string inputs = test::source_path("data/samples/objects");
+  const std::string common = inputs + " --set output.timings=false -q -j 2";
+  Cli r = cli(box, "batch " + common + " -o " + box.file("full.jsonl") + " --summary " + box.file("full.json"));
+  REQUIRE(r.status == 0);
+  const auto full = records(box.file("full.jsonl"));
+  const json full_summary = json::parse(test::read_bytes(box.file("full.json")));
+  REQUIRE(full.size() > 100);
+
+  std::mt19937 random(20261214);  // fixed: the same moments on every run
+  std::uniform_int_distribution<int> delay_ms(20, 900);
+  int interrupted = 0;
+  for (int run = 0; run < 5; ++run) {
+    const std::string out = box.file("cut" + std::to_string(run) + ".jsonl");
+    const std::string cmd = std::string(GEOGRASP_CLI) + " batch " + common + " -o " + out;
+    const pid_t pid = fork();
+    REQUIRE(pid >= 0);
+    if (pid == 0) {
+      execl("/bin/sh", "sh", "-c", ("exec " + cmd + " 2>/dev/null").c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    const int wait_ms = delay_ms(random);
+    std::this_thread::sleep_for(std::chrono::milliseconds(wait_ms));
+    kill(pid, run % 2 ? SIGTERM : SIGINT);
+    int raw = 0;
+    REQUIRE(waitpid(pid, &raw, 0) == pid);
+    INFO("run " << run << ", signal after " << wait_ms << " ms");
+    const std::string text = fs::exists(out) ? test::read_bytes(out) : "";
+    if (WIFSIGNALED(raw)) {
+      CHECK(text.empty());  // only before main() installed its handlers: nothing written yet
+    } else {
+      const int status = WEXITSTATUS(raw);
+      CHECK((status == 130 || status == 0));
+      interrupted += status == 130;
+    }
+    CHECK((text.empty() || text.back() == '\n'));  // only whole lines
+    const auto partial = records(out);              // each one parses
+    CHECK(partial.size() <= full.size());
+    r = cli(box, "batch " + common + " --resume -o " + out + " --summary " + box.file("resumed.json"));
+    CHECK(r.status == 0);
+    CHECK(records(out) == full);
+    const json resumed = json::parse(test::read_bytes(box.file("resumed.json")));
+    CHECK(resumed["overall"] == full_summary["overall"]);
+    CHECK(resumed["by_name"] == full_summary["by_name"]);
+  }
+  CHECK(interrupted >= 3);  // most signals land while the batch runs
+}
+
+TEST_CASE("cli batch --resume refuses a results file with a broken line in the middle", "[batch][cli]") {
+  test::TempDir box;
+  test::write_bytes(box.file("r.jsonl"), "{\"index\": 0}\nnot json\n{\"index\": 1}\n");
+  const Cli r = cli(box, "batch " + test::sample("milk.pcd") + " --resume -q -o " + box.file("r.jsonl"));
+  CHECK(r.status == 1);
+  CHECK(r.err.find("line 2 is not a geograsp record") != std::string::npos);
+  CHECK(test::read_bytes(box.file("r.jsonl")) == "{\"index\": 0}\nnot json\n{\"index\": 1}\n");  // untouched
+}
+
+TEST_CASE("cli batch: bytes that are not UTF-8 in a reference file end up in valid JSON", "[batch][cli][bad-input]") {
+  test::TempDir box;
+  fs::create_directories(box.file("ds/milk"));
+  fs::copy_file(test::sample("milk.pcd"), box.file("ds/milk/a.pcd"));
+  test::write_bytes(box.file("ds/milk/grasp.txt"), "\xff\xfe,0,1,0,0,1\n");  // found by fuzzing (a crash)
+  const Cli r = cli(box, "batch " + box.file("ds") + " --reference grasp.txt -q -o " + box.file("r.jsonl"));
+  CHECK(r.status == 0);
+  const auto recs = records(box.file("r.jsonl"));
+  REQUIRE(recs.size() == 1);
+  CHECK(recs[0]["reference"]["error"].get<std::string>().find("non-number") != std::string::npos);
 }

@@ -3,6 +3,7 @@
 #include <map>
 #include <set>
 
+#include "fuzz/targets.hpp"
 #include "geograsp/json.hpp"
 #include "helpers.hpp"
 
@@ -200,4 +201,75 @@ TEST_CASE("degenerate clouds give a status, never a crash", "[real][bad-input]")
   r = one_object(mm);
   CHECK(r.objects.empty());
   CHECK(r.warnings.at(0).find("metres") != std::string::npos);
+}
+
+// Issue "hostile input": shapes with nothing sensible to grasp give a status and
+// a message, and no NaN anywhere in the grasps or the JSON.
+TEST_CASE("degenerate geometry: a status and a message, never NaN", "[real][bad-input]") {
+  using geograsp::synth::ShapeKind;
+  const geograsp::synth::Table table;
+  Settings s;
+  s.output.timings = false;
+  auto run = [&](const Cloud& cloud, const Settings& settings) {
+    LoadedCloud loaded;
+    loaded.cloud = cloud;
+    const SceneResult r = compute_grasps(loaded.cloud, CameraFrame{}, settings);
+    CHECK_NOTHROW(fuzz::check_scene(r, scene_json(loaded, r, settings)));
+    for (const auto& o : r.objects)
+      if (o.status != ObjectStatus::ok) CHECK_FALSE(o.message.empty());
+    return r;
+  };
+  const synth::Camera cam = test::side_camera(0.5);
+
+  SECTION("a flat card standing on the table, facing the camera: one plane") {
+    const SceneResult r = run(synth::render(cam, {test::resting(ShapeKind::box, {0.10, 0.001, 0.08}, 0, 0)}, &table), s);
+    REQUIRE(r.objects.size() == 1);
+    CHECK(r.objects[0].grasps.size() >= 1);
+  }
+  SECTION("the card alone, no table: every point in one plane") {
+    Cloud card;
+    for (int i = 0; i < 40; ++i)
+      for (int j = 0; j < 30; ++j) card.points.push_back(Vec3(-0.05f + 0.0025f * i, -0.04f + 0.0025f * j, 0.6f));
+    card.width = std::uint32_t(card.points.size());
+    Settings no_table = s;
+    no_table.table.enabled = false;
+    const SceneResult r = run(card, no_table);
+    REQUIRE(r.objects.size() == 1);
+  }
+  SECTION("a pencil lying on the table: nearly a line") {
+    const SceneResult r = run(
+        synth::render(cam, {test::resting(ShapeKind::cylinder, {0.006, 0.006, 0.17}, M_PI / 2, 0.3)}, &table), s);
+    for (const auto& o : r.objects) CHECK(o.status != ObjectStatus::degenerate);
+  }
+  SECTION("two points and nothing else") {
+    Cloud two;
+    two.points = {Vec3(0, 0, 0.6f), Vec3(0.02f, 0, 0.6f)};
+    two.width = 2;
+    Settings tiny = s;
+    tiny.cluster.min_points = 1;
+    tiny.grasp.min_object_points = 1;
+    tiny.grasp.outlier_neighbours = 1;
+    tiny.table.enabled = false;
+    const SceneResult r = run(two, tiny);
+    REQUIRE(r.objects.size() == 1);
+    CHECK(r.objects[0].status != ObjectStatus::ok);
+  }
+  SECTION("a box wider than the hand opens") {
+    Settings no_table = s;  // a pre-segmented object: a box this big hides most of the table
+    no_table.table.enabled = false;
+    const SceneResult r =
+        run(synth::render(cam, {test::resting(ShapeKind::box, {0.36, 0.36, 0.36}, 0, 0)}, nullptr), no_table);
+    REQUIRE(r.objects.size() == 1);
+    CHECK(r.objects[0].status == ObjectStatus::too_wide);
+    CHECK(r.objects[0].message.find("wider than 0.177 m") != std::string::npos);
+    CHECK(r.objects[0].grasps.empty());
+  }
+  SECTION("an object cut by the image border") {
+    synth::Camera narrow = cam;
+    narrow.width = 330;  // the image ends at the middle of the object
+    const SceneResult r =
+        run(synth::render(narrow, {test::resting(ShapeKind::cylinder, {0.07, 0.07, 0.12}, 0, 0)}, &table), s);
+    REQUIRE(r.objects.size() == 1);
+    CHECK(r.objects[0].grasps.size() >= 1);
+  }
 }

@@ -35,6 +35,31 @@ extern "C" void on_signal(int sig) {
   g_signal.store(sig);
 }
 
+// SIGINT and SIGTERM, from the start of a batch to its end, only raise a flag:
+// the workers finish the clouds in flight, every written line is whole.
+class SignalGuard {
+ public:
+  SignalGuard() {
+    g_signal.store(0);
+    struct sigaction sa {};
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_RESTART;
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~SignalGuard() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  SignalGuard(const SignalGuard&) = delete;
+  SignalGuard& operator=(const SignalGuard&) = delete;
+  static bool raised() { return g_signal.load() != 0; }
+
+ private:
+  struct sigaction old_int_ {}, old_term_ {};
+};
+
 std::string duration_text(double s) {
   if (!std::isfinite(s) || s < 0) return "?";
   const long t = long(s + 0.5);
@@ -92,12 +117,16 @@ std::vector<json> read_existing(const std::string& path) {
   if (!in) return records;
   std::string line;
   std::streamoff good_end = 0, pos = 0;
+  std::size_t number = 0;
   while (std::getline(in, line)) {
-    const bool complete = !in.eof();  // a last line without '\n' was cut short
+    ++number;
+    const bool complete = !in.eof();  // a last line without '\n' was cut short: dropped
     pos += std::streamoff(line.size()) + (complete ? 1 : 0);
     if (!complete) break;
     json j = json::parse(line, nullptr, false);
-    if (j.is_discarded() || !j.is_object()) break;
+    if (j.is_discarded() || !j.is_object())
+      throw geograsp::Error(path + ": line " + std::to_string(number) +
+                            " is not a geograsp record; not resuming into this file");
     records.push_back(std::move(j));
     good_end = pos;
   }
@@ -162,6 +191,7 @@ void finish_summary(const json& summary, const std::string& path, bool quiet) {
 }  // namespace
 
 int run_batch(const BatchOptions& opt) {
+  const SignalGuard signals;
   geograsp::Settings settings;
   std::vector<geograsp::BatchInput> inputs;
   std::pair<int, int> shard{1, 1};
@@ -208,6 +238,10 @@ int run_batch(const BatchOptions& opt) {
   for (std::size_t i : mine)
     if (!done_paths.count(inputs[i].path)) todo.push_back(i);
 
+  if (SignalGuard::raised()) {
+    spdlog::error("interrupted before the first cloud; {} is unchanged", opt.output);
+    return kExitInterrupted;
+  }
   std::FILE* out = std::fopen(opt.output.c_str(), opt.resume ? "ab" : "wb");
   if (!out) {
     spdlog::error("{}: cannot open for writing: {}", opt.output, std::strerror(errno));
@@ -216,10 +250,6 @@ int run_batch(const BatchOptions& opt) {
   if (opt.resume && !done_paths.empty())
     spdlog::info("{}: {} inputs already done, {} to go", opt.output, mine.size() - todo.size(), todo.size());
 
-  g_signal.store(0);
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
-
   Progress progress(todo.size(), opt.quiet);
   std::mutex mutex;  // guards out, summary, progress and the counters
   std::size_t done = 0, failed = 0, no_grasp = 0;
@@ -227,7 +257,7 @@ int run_batch(const BatchOptions& opt) {
   std::atomic<std::size_t> next{0};
   auto worker = [&] {
     for (;;) {
-      if (g_signal.load() != 0) return;
+      if (SignalGuard::raised()) return;
       const std::size_t k = next.fetch_add(1);
       if (k >= todo.size()) return;
       const geograsp::BatchInput& in = inputs[todo[k]];
@@ -257,7 +287,7 @@ int run_batch(const BatchOptions& opt) {
       rec["index"] = todo[k];
       rec["name"] = in.name;
       if (want_reference && !rec.contains("reference") && !run.failed) rec["reference"] = {{"error", reference_error}};
-      const std::string line = rec.dump() + "\n";
+      const std::string line = geograsp::json_text(rec) + "\n";
 
       std::lock_guard<std::mutex> lock(mutex);
       if (std::fwrite(line.data(), 1, line.size(), out) != line.size() || std::fflush(out) != 0) write_failed = true;
@@ -282,14 +312,12 @@ int run_batch(const BatchOptions& opt) {
   for (std::thread& t : pool) t.join();
   progress.clear();
   const bool closed = std::fclose(out) == 0;
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
 
   if (write_failed || !closed) {
     spdlog::error("{}: write failed: {}", opt.output, std::strerror(errno));
     return kExitInput;
   }
-  if (g_signal.load() != 0) {
+  if (SignalGuard::raised()) {
     spdlog::error("interrupted: {} of {} inputs done and saved in {}; run again with --resume to finish", done,
                   todo.size(), opt.output);
     return kExitInterrupted;

@@ -86,7 +86,7 @@ void pretty(const json& v, int indent, std::string& out) {
   const std::string pad(std::size_t(indent + 2), ' '), end(std::size_t(indent), ' ');
   if (v.is_array() && !v.empty() && std::all_of(v.begin(), v.end(), scalar)) {
     out += "[";
-    for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + v[i].dump();
+    for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + geograsp::json_text(v[i]);
     out += "]";
   } else if (v.is_array() && !v.empty()) {
     out += "[\n";
@@ -100,13 +100,13 @@ void pretty(const json& v, int indent, std::string& out) {
     out += "{\n";
     std::size_t i = 0;
     for (auto it = v.begin(); it != v.end(); ++it, ++i) {
-      out += pad + json(it.key()).dump() + ": ";
+      out += pad + geograsp::json_text(it.key()) + ": ";
       pretty(it.value(), indent + 2, out);
       out += i + 1 < v.size() ? ",\n" : "\n";
     }
     out += end + "}";
   } else {
-    out += v.dump();
+    out += geograsp::json_text(v);
   }
 }
 }  // namespace

@@ -193,6 +193,10 @@ json scene_json(const LoadedCloud& in, const SceneResult& r, const Settings& s) 
   return doc;
 }
 
+std::string json_text(const json& value) {
+  return value.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
 json error_json(const std::string& path, const std::string& message) {
   return {{"schema", kSchema}, {"input", {{"path", path}}}, {"error", message}};
 }

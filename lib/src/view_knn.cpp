@@ -119,7 +119,8 @@ void ViewGrid::neighbour_distance_sums(std::size_t k, std::vector<double>& sums,
           for (std::size_t i = 1; i < m; ++i) sum += std::sqrt(cand[i]);
           sums[order_[jq]] = sum, answered[order_[jq]] = 1;
           // The next query is a neighbour: start from this radius and bound (with room).
-          r = std::max(1, int(std::ceil(f_ * dk * slope / (qz - dk))) + 1);
+          const double next = f_ * dk * slope / (qz - dk);  // inf or NaN for far-flung points
+          r = next < 4096 ? std::max(1, int(std::ceil(next)) + 1) : 4096;
           cutoff = 1.5 * cand[m - 1];
           done = true;
         }

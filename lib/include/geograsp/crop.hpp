@@ -10,7 +10,12 @@
 
 namespace geograsp {
 
-/// Indices of the finite points inside the box, in cloud order.
+/// No depth sensor measures a point this far away (m); such values are junk,
+/// and their squares would overflow the later stages' float arithmetic.
+inline constexpr float kMaxRange_m = 1000.0f;
+
+/// Indices of the finite points inside the box (and within kMaxRange_m on every
+/// axis), in cloud order.
 std::vector<std::uint32_t> crop(const std::vector<Vec3>& points_camera, const CropSettings& box);
 
 }  // namespace geograsp

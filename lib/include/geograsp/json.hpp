@@ -20,6 +20,9 @@ nlohmann::json scene_json(const LoadedCloud& input, const SceneResult& result, c
 /// A number as every geograsp document writes it: rounded to micro-units (stable
 /// text, readable diffs), null when not finite, never "-0.0".
 nlohmann::json json_number(double v);
+/// Compact JSON text. Strings that are not UTF-8 (file names, words quoted from a
+/// broken file) are written with U+FFFD in place of the bad bytes instead of throwing.
+std::string json_text(const nlohmann::json& value);
 /// [x, y, z], each as json_number().
 nlohmann::json json_point(const Eigen::Vector3d& p);
 
