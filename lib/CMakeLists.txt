@@ -33,3 +33,11 @@ target_compile_options(geograsp PRIVATE -Wall -Wextra -Wpedantic)
 add_library(geograsp_synth src/synth/raycast.cpp src/synth/mesh.cpp src/synth/objects.cpp src/truth.cpp)
 target_link_libraries(geograsp_synth PUBLIC geograsp)
 target_compile_options(geograsp_synth PRIVATE -Wall -Wextra -Wpedantic)
+
+# Pictures (PNG via cairo, annotated PLY): the CLI's --render, --annotated-out
+# and batch --report. Apart from the method so that the library needs no cairo.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET GLOBAL cairo)
+add_library(geograsp_render src/render.cpp src/annotated_ply.cpp)
+target_link_libraries(geograsp_render PUBLIC geograsp PRIVATE PkgConfig::CAIRO)
+target_compile_options(geograsp_render PRIVATE -Wall -Wextra -Wpedantic)

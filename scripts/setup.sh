@@ -2,14 +2,16 @@
 # Shared by demo.sh and test.sh: installs the Debian 12 packages that are
 # missing, then configures and builds geograsp (Release) in build/.
 #   setup.sh runtime   what geograsp-cli needs
-#   setup.sh test      that, plus the test suite's PCL, Catch2 and jsonschema
+#   setup.sh test      that, plus the test suite's PCL, Catch2, jsonschema, and
+#                      Chromium with PIL for the HTML report's screenshot check
+#   setup.sh sanitize  the test set-up, built with AddressSanitizer and UBSan in build-asan/
 set -euo pipefail
 mode=${1:-runtime}
 root=$(cd "$(dirname "$0")/.." && pwd)
 
-packages=(cmake g++ make libeigen3-dev libcli11-dev nlohmann-json3-dev libspdlog-dev liblzf-dev)
-if [ "$mode" = test ]; then
-  packages+=(libpcl-dev catch2 python3-jsonschema)
+packages=(cmake g++ make pkg-config libeigen3-dev libcli11-dev nlohmann-json3-dev libspdlog-dev liblzf-dev libcairo2-dev)
+if [ "$mode" = test ] || [ "$mode" = sanitize ]; then
+  packages+=(libpcl-dev catch2 python3-jsonschema chromium python3-pil)
 fi
 
 missing=()
@@ -29,11 +31,16 @@ fi
 
 tests=OFF
 [ "$mode" = test ] && tests=ON
+build="$root/build" flags=(-DCMAKE_BUILD_TYPE=Release)
+if [ "$mode" = sanitize ]; then
+  # -O1: sanitizer reports stay readable and the build stays short.
+  tests=ON build="$root/build-asan" flags=(-DCMAKE_BUILD_TYPE=None "-DCMAKE_CXX_FLAGS=-O1" -DGEOGRASP_SANITIZE=ON)
+fi
 # The runtime set-up keeps a build that already has the tests (demo after test).
 [ "$mode" = runtime ] && grep -q '^GEOGRASP_BUILD_TESTS:BOOL=ON' "$root/build/CMakeCache.txt" 2>/dev/null && tests=ON
 log=$(mktemp)
 trap 'rm -f "$log"' EXIT
 # Quiet when it works, the whole log when it does not.
-cmake -S "$root" -B "$root/build" -DCMAKE_BUILD_TYPE=Release -DGEOGRASP_BUILD_TESTS=$tests >"$log" 2>&1 ||
+cmake -S "$root" -B "$build" "${flags[@]}" -DGEOGRASP_BUILD_TESTS=$tests >"$log" 2>&1 ||
   { cat "$log" >&2; exit 1; }
-cmake --build "$root/build" -j"$(nproc)" >"$log" 2>&1 || { cat "$log" >&2; exit 1; }
+cmake --build "$build" -j"$(nproc)" >"$log" 2>&1 || { cat "$log" >&2; exit 1; }

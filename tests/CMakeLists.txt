@@ -18,9 +18,11 @@ add_executable(geograsp_tests
   test_golden.cpp
   test_synth.cpp
   test_fuzz_corpus.cpp
+  test_render.cpp
   fuzz/targets.cpp
 )
-target_link_libraries(geograsp_tests PRIVATE geograsp geograsp_synth Catch2::Catch2 ${PCL_LIBRARIES})
+target_link_libraries(geograsp_tests PRIVATE geograsp geograsp_render geograsp_synth Catch2::Catch2 ${PCL_LIBRARIES}
+  PkgConfig::CAIRO)  # the render tests decode PNGs with cairo's reader
 target_include_directories(geograsp_tests PRIVATE ${PCL_INCLUDE_DIRS} ${CMAKE_CURRENT_SOURCE_DIR}
   ${PROJECT_SOURCE_DIR}/lib/src)  # internal headers (search structures) are tested too
 target_compile_definitions(geograsp_tests PRIVATE
@@ -42,3 +44,13 @@ add_test(NAME cli_version COMMAND geograsp-cli --version)
 set_tests_properties(cli_version PROPERTIES PASS_REGULAR_EXPRESSION "geograsp-cli [0-9]+\\.[0-9]+\\.[0-9]+")
 add_test(NAME cli_no_subcommand COMMAND geograsp-cli)
 set_tests_properties(cli_no_subcommand PROPERTIES WILL_FAIL TRUE)
+
+# batch --report: well formed, self-contained, and rendered by headless Chromium
+# (Debian's chromium, installed by scripts/setup.sh test) with a screenshot check.
+find_program(GEOGRASP_CHROMIUM NAMES chromium chromium-browser)
+if(NOT GEOGRASP_CHROMIUM)
+  set(GEOGRASP_CHROMIUM "")
+endif()
+add_test(NAME report_html
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_report.py $<TARGET_FILE:geograsp-cli> ${PROJECT_SOURCE_DIR}
+          ${GEOGRASP_CHROMIUM})

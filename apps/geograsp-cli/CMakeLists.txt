@@ -1,5 +1,5 @@
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
-add_executable(geograsp-cli main.cpp common.cpp batch.cpp bench.cpp)
-target_link_libraries(geograsp-cli PRIVATE geograsp geograsp_synth CLI11::CLI11 spdlog::spdlog)
+add_executable(geograsp-cli main.cpp common.cpp batch.cpp bench.cpp report.cpp)
+target_link_libraries(geograsp-cli PRIVATE geograsp geograsp_render geograsp_synth CLI11::CLI11 spdlog::spdlog)
 target_compile_options(geograsp-cli PRIVATE -Wall -Wextra -Wpedantic)

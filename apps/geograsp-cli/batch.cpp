@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <map>
 #include <mutex>
 #include <set>
 #include <sstream>
@@ -23,6 +24,7 @@
 #include "geograsp/errors.hpp"
 #include "geograsp/io.hpp"
 #include "geograsp/json.hpp"
+#include "report.hpp"
 
 namespace cli {
 namespace {
@@ -206,6 +208,7 @@ int run_batch(const BatchOptions& opt) {
   const json config = geograsp::to_json(settings);
   json results_config = config;
   results_config.erase("compute");  // threads do not change results
+  results_config.erase("render");   // nor do pictures
   const std::string id = geograsp::config_id(results_config);
   if (opt.jobs > 1 && settings.compute.threads == 0) settings.compute.threads = 1;  // parallel over clouds instead
 
@@ -250,6 +253,13 @@ int run_batch(const BatchOptions& opt) {
   if (opt.resume && !done_paths.empty())
     spdlog::info("{}: {} inputs already done, {} to go", opt.output, mine.size() - todo.size(), todo.size());
 
+  // batch --report: thumbnails of this shard's first render.report_thumbnails inputs.
+  std::map<std::size_t, std::string> thumbnails;
+  std::set<std::size_t> pictured;
+  if (!opt.report.empty())
+    for (std::size_t i = 0; i < mine.size() && std::int64_t(i) < settings.render.report_thumbnails; ++i)
+      pictured.insert(mine[i]);
+
   Progress progress(todo.size(), opt.quiet);
   std::mutex mutex;  // guards out, summary, progress and the counters
   std::size_t done = 0, failed = 0, no_grasp = 0;
@@ -278,7 +288,9 @@ int run_batch(const BatchOptions& opt) {
         }
       }
       const bool want_reference = reference || !reference_error.empty();
-      CloudRun run = run_cloud(in.path, settings, "", [&](const geograsp::SceneResult& r, json& doc) {
+      CloudOutputs outputs;
+      outputs.thumbnail = pictured.count(todo[k]) > 0;
+      CloudRun run = run_cloud(in.path, settings, outputs, [&](const geograsp::SceneResult& r, json& doc) {
         if (reference) doc["reference"] = geograsp::compare_reference(r, *reference);
       });
       json& rec = run.doc;
@@ -292,6 +304,7 @@ int run_batch(const BatchOptions& opt) {
       std::lock_guard<std::mutex> lock(mutex);
       if (std::fwrite(line.data(), 1, line.size(), out) != line.size() || std::fflush(out) != 0) write_failed = true;
       summary.add(rec);
+      if (!run.thumbnail_png.empty()) thumbnails[todo[k]] = std::move(run.thumbnail_png);
       ++done;
       failed += run.failed;
       no_grasp += !run.failed && !run.has_grasp;
@@ -323,7 +336,14 @@ int run_batch(const BatchOptions& opt) {
     return kExitInterrupted;
   }
   try {
-    finish_summary(summary_document(summary, "config", config, mine.size()), opt.summary, opt.quiet);
+    const json document = summary_document(summary, "config", config, mine.size());
+    finish_summary(document, opt.summary, opt.quiet);
+    if (!opt.report.empty()) {
+      std::vector<json> records = read_existing(opt.output);
+      std::stable_sort(records.begin(), records.end(),
+                       [](const json& a, const json& b) { return a.value("index", 0) < b.value("index", 0); });
+      geograsp::write_file_atomically(opt.report, report_html(document, records, thumbnails));
+    }
   } catch (const geograsp::Error& e) {
     spdlog::error("{}", e.what());
     return kExitInput;

@@ -11,7 +11,7 @@ namespace cli {
 struct BatchOptions {
   std::vector<std::string> inputs;
   SettingsOptions settings;
-  std::string output, summary, shard, reference;
+  std::string output, summary, shard, reference, report;
   int jobs = 1;
   bool resume = false, quiet = false;
 };

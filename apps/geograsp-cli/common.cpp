@@ -10,6 +10,7 @@
 #include "geograsp/frames.hpp"
 #include "geograsp/io.hpp"
 #include "geograsp/json.hpp"
+#include "geograsp/render.hpp"
 #include "geograsp/truth.hpp"
 
 namespace cli {
@@ -31,7 +32,7 @@ geograsp::Settings load_settings(const SettingsOptions& opt) {
   return settings;
 }
 
-CloudRun run_cloud(const std::string& path, const geograsp::Settings& settings, const std::string& labels_out,
+CloudRun run_cloud(const std::string& path, const geograsp::Settings& settings, const CloudOutputs& outputs,
                    const Extend& extend) {
   CloudRun run;
   try {
@@ -66,7 +67,16 @@ CloudRun run_cloud(const std::string& path, const geograsp::Settings& settings, 
         run.doc["truth"] = {{"error", e.what()}};
       }
     }
-    if (!labels_out.empty()) geograsp::write_labelled_pcd(labels_out, loaded.cloud, result.labels);
+    if (!outputs.labels_pcd.empty()) geograsp::write_labelled_pcd(outputs.labels_pcd, loaded.cloud, result.labels);
+    const geograsp::RenderSettings& pic = settings.render;
+    if (!outputs.render_png.empty())
+      geograsp::write_file_atomically(outputs.render_png, geograsp::render_png(loaded, result, settings,
+                                                                               int(pic.width_px), int(pic.height_px)));
+    if (!outputs.annotated_ply.empty())
+      geograsp::write_file_atomically(outputs.annotated_ply, geograsp::annotated_ply(loaded, result, settings));
+    if (outputs.thumbnail)
+      run.thumbnail_png = geograsp::render_png(loaded, result, settings, int(pic.thumbnail_width_px),
+                                               int(pic.thumbnail_width_px * 3 / 4), false);
   } catch (const geograsp::Error& e) {
     const auto* input = dynamic_cast<const geograsp::InputError*>(&e);
     run.failed = true;

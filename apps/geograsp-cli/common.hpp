@@ -36,13 +36,20 @@ struct CloudRun {
   std::vector<std::string> warnings;  ///< the scene's warnings
   std::vector<std::string> notes;     ///< per-object statuses other than ok
   std::string summary;                ///< "N points, K objects, ..."
+  std::string thumbnail_png;          ///< CloudOutputs::thumbnail
 };
 
-/// Reads, computes and documents one cloud; never throws for a bad cloud.
-/// `labels_out`, when not empty, receives the labelled cloud; `extend`, when
-/// set, may add to the document from the scene result.
+/// Files written beside the document (empty: none), and a thumbnail for batch --report.
+struct CloudOutputs {
+  std::string labels_pcd, render_png, annotated_ply;
+  bool thumbnail = false;
+};
+
+/// Reads, computes and documents one cloud, and writes the `outputs`; never
+/// throws for a bad cloud. `extend`, when set, may add to the document from the
+/// scene result.
 using Extend = std::function<void(const geograsp::SceneResult&, nlohmann::json&)>;
-CloudRun run_cloud(const std::string& path, const geograsp::Settings& settings, const std::string& labels_out = "",
+CloudRun run_cloud(const std::string& path, const geograsp::Settings& settings, const CloudOutputs& outputs = {},
                    const Extend& extend = nullptr);
 
 /// Two-space indents, arrays of numbers on one line.

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <thread>
+#include <tuple>
 #include <chrono>
 #include <cstdio>
 #include <iomanip>
@@ -35,7 +36,7 @@ struct GraspOptions {
   std::vector<std::string> clouds;
   SettingsOptions settings;
   std::string output;
-  std::string labels_out;
+  std::string labels_out, render, annotated_out, view;
   std::string format = "json";
 };
 
@@ -91,18 +92,28 @@ int run_grasp(const GraspOptions& opt) {
     spdlog::error("{}", e.what());
     return kExitInput;
   }
-  if (opt.clouds.size() > 1 && !opt.labels_out.empty() && opt.labels_out.find("{name}") == std::string::npos) {
-    spdlog::error(
-        "--labels-out needs a {{name}} placeholder when several clouds are given (e.g. out/{{name}}.labels.pcd)");
-    return kExitUsage;
-  }
+  if (!opt.view.empty()) settings.render.view = opt.view;
+  for (const auto& [flag, value, example] : {std::tuple{"--labels-out", &opt.labels_out, "labels.pcd"},
+                                             std::tuple{"--render", &opt.render, "png"},
+                                             std::tuple{"--annotated-out", &opt.annotated_out, "ply"}})
+    if (opt.clouds.size() > 1 && !value->empty() && value->find("{name}") == std::string::npos) {
+      spdlog::error("{} needs a {{name}} placeholder when several clouds are given (e.g. out/{{name}}.{})", flag,
+                    example);
+      return kExitUsage;
+    }
 
   int status = kExitOk;
   json docs = json::array();
   for (const std::string& path : opt.clouds) {
-    std::string labels = opt.labels_out;
-    if (const auto at = labels.find("{name}"); at != std::string::npos) labels.replace(at, 6, stem(path));
-    CloudRun run = run_cloud(path, settings, labels);
+    auto named = [&](std::string file) {
+      if (const auto at = file.find("{name}"); at != std::string::npos) file.replace(at, 6, stem(path));
+      return file;
+    };
+    CloudOutputs outputs;
+    outputs.labels_pcd = named(opt.labels_out);
+    outputs.render_png = named(opt.render);
+    outputs.annotated_ply = named(opt.annotated_out);
+    CloudRun run = run_cloud(path, settings, outputs);
     if (run.failed) {
       spdlog::error("{}", run.error);
       status = kExitInput;
@@ -195,6 +206,14 @@ int main(int argc, char** argv) {
   grasp->add_option("--labels-out", g.labels_out,
                     "Write the input cloud with a label field (0 none, 1 table, 2+k object k); "
                     "with several clouds, use {name} for the file stem");
+  grasp->add_option("--render", g.render,
+                    "Write a PNG of the scene with each object's best grasp (contacts, contact line, palm axes, "
+                    "id, status, rank); render.* settings; with several clouds, use {name}");
+  grasp->add_option("--view", g.view, "Picture viewpoint: camera (default) or side (render.view)")
+      ->check(CLI::IsMember({"camera", "side"}));
+  grasp->add_option("--annotated-out", g.annotated_out,
+                    "Write a PLY of the coloured cloud with marker meshes for contacts, contact line and palm axes "
+                    "(MeshLab, CloudCompare); with several clouds, use {name}");
   grasp->add_option("--format", g.format, "json (default) or table (human-readable)")
       ->check(CLI::IsMember({"json", "table"}));
   grasp->add_flag("-v,--verbose", verbose, "More log lines on stderr");
@@ -214,6 +233,9 @@ int main(int argc, char** argv) {
       ->required();
   batch->add_option("-o,--output", b.output, "Results, one JSON record per input (JSON Lines)")->required();
   batch->add_option("--summary", b.summary, "Write the summary (per object name and overall) here");
+  batch->add_option("--report", b.report,
+                    "Write a self-contained HTML report: summary tables, time against size, rank and reference "
+                    "histograms, a thumbnail per cloud (the first render.report_thumbnails)");
   batch->add_option("-j,--jobs", b.jobs, "Clouds processed in parallel (default: the number of cores)")
       ->check(CLI::Range(1, 1024));
   batch->add_flag("--resume", b.resume, "Skip inputs already in the results file and append the rest");

@@ -117,6 +117,17 @@ struct ComputeSettings {
   std::int64_t threads = 0;  ///< objects (and grasps) in parallel; 0: one thread per core
 };
 
+/// Pictures: grasp --render, --annotated-out and the thumbnails of batch --report.
+struct RenderSettings {
+  std::int64_t width_px = 1280, height_px = 960;
+  std::string view = "camera";      ///< camera (the sensor's viewpoint) or side
+  double side_angle_rad = 1.0472;   ///< side view: the camera turned this far about the table normal
+  double splat_m = 0.004;           ///< a point's splat, side length at its depth
+  double axis_length_m = 0.05;      ///< palm axes as drawn
+  std::int64_t thumbnail_width_px = 320;  ///< batch --report thumbnails (height: 3/4 of it)
+  std::int64_t report_thumbnails = 500;   ///< batch --report: pictures for this many inputs (the first)
+};
+
 struct OutputSettings {
   bool timings = true;  ///< per-stage timings in the JSON (off for byte-identical output)
 };
@@ -131,6 +142,7 @@ struct Settings {
   ArmSettings arm;
   TruthSettings truth;
   ComputeSettings compute;
+  RenderSettings render;
   OutputSettings output;
 };
 
@@ -322,6 +334,24 @@ void for_each_param(S& s, F&& f) {
     ParamSpec{"", "Threads for the objects of one cloud (0: one per core); the output is the same for any count. "
                   "batch -j N above 1 runs each cloud on one thread.",
               0, 1024});
+  f("render.width_px", s.render.width_px, ParamSpec{"px", "Width of grasp --render pictures.", 16, 8192});
+  f("render.height_px", s.render.height_px, ParamSpec{"px", "Height of grasp --render pictures.", 16, 8192});
+  f("render.view", s.render.view,
+    ParamSpec{"", "Pictures from the camera's viewpoint, or from the side: the camera turned about the table normal "
+                  "round the objects' centre by render.side_angle_rad.",
+              -kInf, kInf, false, {"camera", "side"}});
+  f("render.side_angle_rad", s.render.side_angle_rad,
+    ParamSpec{"rad", "Side view: how far the virtual camera turns about the table normal.", -3.1416, 3.1416});
+  f("render.splat_m", s.render.splat_m,
+    ParamSpec{"m", "Each point is drawn as a square this wide at its depth (nearer points larger).", 0, 0.1});
+  f("render.axis_length_m", s.render.axis_length_m,
+    ParamSpec{"m", "Length of the drawn palm axes (X red, Y green, Z blue).", 0, 1});
+  f("render.thumbnail_width_px", s.render.thumbnail_width_px,
+    ParamSpec{"px", "Width of the per-cloud thumbnails of batch --report (height 3/4 of it).", 16, 2048});
+  f("render.report_thumbnails", s.render.report_thumbnails,
+    ParamSpec{"clouds", "batch --report draws a thumbnail for this many inputs (the first of the shard); the others "
+                        "are listed without one, which bounds the report's size (about 30 kB per thumbnail).",
+              0, 1e6});
   f("output.timings", s.output.timings,
     ParamSpec{"", "Write per-stage timings; off gives byte-identical output for the same input."});
 }
