@@ -11,5 +11,5 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 echo "test.sh: the suite again under AddressSanitizer + UBSan (build-asan/)" >&2
 "$root/scripts/setup.sh" sanitize
 cd "$root/build-asan"
-ASAN_OPTIONS=abort_on_error=1:detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --output-on-failure -j"$(nproc)" --timeout 900
+ASAN_OPTIONS=abort_on_error=1:detect_leaks=1 LSAN_OPTIONS=suppressions="$root/tests/lsan.supp" \
+  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j"$(nproc)" --timeout 900

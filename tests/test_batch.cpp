@@ -333,14 +333,18 @@ TEST_CASE("cli batch: killed at random moments, then resumed", "[batch][cli][sig
   test::TempDir box;
   const std::string inputs = test::source_path("data/samples/objects");
   const std::string common = inputs + " --set output.timings=false -q -j 2";
+  const auto start = std::chrono::steady_clock::now();
   Cli r = cli(box, "batch " + common + " -o " + box.file("full.jsonl") + " --summary " + box.file("full.json"));
   REQUIRE(r.status == 0);
+  const double full_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   const auto full = records(box.file("full.jsonl"));
   const json full_summary = json::parse(test::read_bytes(box.file("full.json")));
   REQUIRE(full.size() > 100);
 
-  std::mt19937 random(20261214);  // fixed: the same moments on every run
-  std::uniform_int_distribution<int> delay_ms(20, 900);
+  // Moments between 5% and 80% of an uninterrupted run (so also under the
+  // sanitizers' slower start), from a fixed seed.
+  std::mt19937 random(20261214);
+  std::uniform_real_distribution<double> share(0.05, 0.8);
   int interrupted = 0;
   for (int run = 0; run < 5; ++run) {
     const std::string out = box.file("cut" + std::to_string(run) + ".jsonl");
@@ -351,7 +355,7 @@ TEST_CASE("cli batch: killed at random moments, then resumed", "[batch][cli][sig
       execl("/bin/sh", "sh", "-c", ("exec " + cmd + " 2>/dev/null").c_str(), static_cast<char*>(nullptr));
       _exit(127);
     }
-    const int wait_ms = delay_ms(random);
+    const int wait_ms = int(share(random) * full_ms);
     std::this_thread::sleep_for(std::chrono::milliseconds(wait_ms));
     kill(pid, run % 2 ? SIGTERM : SIGINT);
     int raw = 0;

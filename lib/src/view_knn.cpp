@@ -56,6 +56,12 @@ void ViewGrid::neighbour_distance_sums(std::size_t k, std::vector<double>& sums,
   const std::size_t n = pts_.size(), m = k + 1;
   sums.assign(n, 0.0);
   answered.assign(n, 0);
+  // About one point per cell is the design; a cell holding many more (heaps of
+  // coincident points) would make every query near it scan the heap: the
+  // k-d tree answers such clouds instead.
+  const std::size_t crowded = std::max<std::size_t>(4 * m, 256);
+  for (std::size_t c = 0; c + 1 < start_.size(); ++c)
+    if (start_[c + 1] - start_[c] > crowded) return;
   // Coordinates in double, in cell order: contiguous reads.
   std::vector<double> xs(n), ys(n), zs(n);
   for (std::size_t j = 0; j < n; ++j) {
