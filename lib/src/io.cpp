@@ -1,5 +1,6 @@
 #include <lzf.h>
 #include <fcntl.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -22,29 +23,27 @@ LoadedCloud parse_view(std::string_view bytes, const std::string& name, const Re
   return detail::parse_pcd(bytes, name, limits);
 }
 
-// The file's bytes, read (not mapped: a mapped file that another process
-// truncates while we parse it raises SIGBUS; a read just comes up short, and
-// the parser reports a truncated file).
-std::string read_bytes(const std::string& path, std::size_t size) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) throw InputError(path, std::string("cannot open: ") + std::strerror(errno));
-  std::string bytes(size, '\0');
-  std::size_t got = 0;
-  while (got < size) {
-    const ssize_t n = ::pread(fd, bytes.data() + got, size - got, off_t(got));
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {
-      const int err = errno;
-      ::close(fd);
-      throw InputError(path, std::string("cannot read: ") + std::strerror(err));
-    }
-    if (n == 0) break;  // the file shrank since stat()
-    got += std::size_t(n);
+// The file's pages mapped read-only and faulted in by one call (MAP_POPULATE):
+// no copy, and no page fault per 4 kB as the parser walks it.
+class MappedFile {
+ public:
+  MappedFile(const std::string& path, std::size_t size) : size_(size) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) throw InputError(path, std::string("cannot open: ") + std::strerror(errno));
+    data_ = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+    const int err = errno;
+    ::close(fd);
+    if (data_ == MAP_FAILED) throw InputError(path, std::string("cannot map: ") + std::strerror(err));
   }
-  ::close(fd);
-  bytes.resize(got);
-  return bytes;
-}
+  ~MappedFile() { ::munmap(data_, size_); }
+  MappedFile(const MappedFile&) = delete;
+  MappedFile& operator=(const MappedFile&) = delete;
+  std::string_view view() const { return {static_cast<const char*>(data_), size_}; }
+
+ private:
+  void* data_ = nullptr;
+  std::size_t size_ = 0;
+};
 
 }  // namespace
 
@@ -63,9 +62,8 @@ LoadedCloud read_cloud(const std::string& path, const ReadLimits& limits) {
   if (std::int64_t(st.st_size) > max_bytes)
     throw InputError(path, "file of " + std::to_string(st.st_size) + " bytes is larger than any cloud of " +
                                std::to_string(limits.max_points) + " points (input.max_points)");
-  const std::string bytes = read_bytes(path, std::size_t(st.st_size));
-  if (bytes.empty()) throw InputError(path, "empty file");
-  return parse_view(bytes, path, limits);
+  const MappedFile file(path, std::size_t(st.st_size));
+  return parse_view(file.view(), path, limits);
 }
 
 void write_file_atomically(const std::string& path, const std::string& text) {
