@@ -81,6 +81,20 @@ def main():
             assert needle in text, "the report lacks %r" % needle
         print("report: well formed, self-contained, %d clouds, %d thumbnails" % (checker.cards, checker.images))
 
+        # Two shards merged: the same cards, without thumbnails.
+        for k in (1, 2):
+            subprocess.run([cli, "batch", ds, "-q", "--shard", "%d/2" % k, "-o", os.path.join(tmp, "s%d.jsonl" % k)],
+                           capture_output=True)
+        merged = os.path.join(tmp, "merged.html")
+        run = subprocess.run([cli, "merge", os.path.join(tmp, "s1.jsonl"), os.path.join(tmp, "s2.jsonl"), "-q",
+                              "--report", merged], capture_output=True, text=True)
+        assert run.returncode == 0, run.stderr
+        m = Checker()
+        m.feed(open(merged, encoding="utf-8").read())
+        m.close()
+        assert not m.errors and not m.stack and m.cards == 7 and m.images == 0, (m.errors, m.cards, m.images)
+        print("merge --report: well formed, 7 clouds from two shards")
+
         # grasp --render / --annotated-out end to end, {name} with several clouds.
         scenes = os.path.join(ds, "scenes")
         clouds = [os.path.join(scenes, "clear_5.pcd"), os.path.join(ds, "real", "milk.pcd")]

@@ -357,6 +357,7 @@ int run_merge(const MergeOptions& opt) {
   geograsp::SummaryBuilder summary;
   std::set<std::string> seen;
   std::vector<std::pair<std::size_t, std::string>> lines;  // only with -o
+  std::vector<json> kept;                                   // only with --report
   json config;
   std::size_t records = 0, duplicates = 0;
   for (const std::string& path : opt.results) {
@@ -390,6 +391,7 @@ int run_merge(const MergeOptions& opt) {
       summary.add(r);
       ++records;
       if (!opt.output.empty()) lines.emplace_back(r.value("index", std::size_t(0)), line);
+      if (!opt.report.empty()) kept.push_back(r);
     }
   }
   if (duplicates) spdlog::warn("{} duplicate records (same input path) skipped", duplicates);
@@ -400,7 +402,13 @@ int run_merge(const MergeOptions& opt) {
       for (const auto& l : lines) text += l.second + "\n";
       geograsp::write_file_atomically(opt.output, text);
     }
-    finish_summary(summary_document(summary, "config_id", config, records), opt.summary, opt.quiet);
+    const json document = summary_document(summary, "config_id", config, records);
+    finish_summary(document, opt.summary, opt.quiet);
+    if (!opt.report.empty()) {
+      std::stable_sort(kept.begin(), kept.end(),
+                       [](const json& a, const json& b) { return a.value("index", 0) < b.value("index", 0); });
+      geograsp::write_file_atomically(opt.report, report_html(document, kept, {}));
+    }
   } catch (const geograsp::Error& e) {
     spdlog::error("{}", e.what());
     return kExitInput;

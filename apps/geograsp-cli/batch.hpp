@@ -19,7 +19,7 @@ int run_batch(const BatchOptions& options);
 
 struct MergeOptions {
   std::vector<std::string> results;
-  std::string summary, output;
+  std::string summary, output, report;
   bool quiet = false;
 };
 int run_merge(const MergeOptions& options);

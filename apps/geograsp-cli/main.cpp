@@ -255,6 +255,8 @@ int main(int argc, char** argv) {
   merge->add_option("RESULTS", m.results, "Results files of batch runs (JSON Lines)")->required();
   merge->add_option("--summary", m.summary, "Write the joint summary here");
   merge->add_option("-o,--output", m.output, "Also write all records, sorted by input index, into one file");
+  merge->add_option("--report", m.report,
+                    "Write the HTML report of all records (as batch --report, without thumbnails)");
   merge->add_flag("-q,--quiet", m.quiet, "No summary table on stderr");
 
   BenchOptions bo;
