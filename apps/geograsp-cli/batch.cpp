@@ -139,13 +139,6 @@ std::vector<json> read_existing(const std::string& path) {
   return records;
 }
 
-std::string cell(const json& v, int decimals) {
-  if (!v.is_number()) return "-";
-  std::ostringstream o;
-  o << std::fixed << std::setprecision(decimals) << v.get<double>();
-  return o.str();
-}
-
 // The summary as the paper's Tables 1 and 3: one row per object name.
 std::string summary_table(const json& summary) {
   std::ostringstream o;
@@ -183,6 +176,14 @@ json summary_document(const geograsp::SummaryBuilder& builder, const char* confi
   s["inputs"] = inputs;
   s[configuration] = config;
   return s;
+}
+
+// The HTML report of `records`, in index order.
+void write_report(const std::string& path, const json& summary, std::vector<json> records,
+                  const std::map<std::size_t, std::string>& thumbnails) {
+  std::stable_sort(records.begin(), records.end(),
+                   [](const json& a, const json& b) { return a.value("index", 0) < b.value("index", 0); });
+  geograsp::write_file_atomically(path, report_html(summary, records, thumbnails));
 }
 
 void finish_summary(const json& summary, const std::string& path, bool quiet) {
@@ -338,12 +339,7 @@ int run_batch(const BatchOptions& opt) {
   try {
     const json document = summary_document(summary, "config", config, mine.size());
     finish_summary(document, opt.summary, opt.quiet);
-    if (!opt.report.empty()) {
-      std::vector<json> records = read_existing(opt.output);
-      std::stable_sort(records.begin(), records.end(),
-                       [](const json& a, const json& b) { return a.value("index", 0) < b.value("index", 0); });
-      geograsp::write_file_atomically(opt.report, report_html(document, records, thumbnails));
-    }
+    if (!opt.report.empty()) write_report(opt.report, document, read_existing(opt.output), thumbnails);
   } catch (const geograsp::Error& e) {
     spdlog::error("{}", e.what());
     return kExitInput;
@@ -404,11 +400,7 @@ int run_merge(const MergeOptions& opt) {
     }
     const json document = summary_document(summary, "config_id", config, records);
     finish_summary(document, opt.summary, opt.quiet);
-    if (!opt.report.empty()) {
-      std::stable_sort(kept.begin(), kept.end(),
-                       [](const json& a, const json& b) { return a.value("index", 0) < b.value("index", 0); });
-      geograsp::write_file_atomically(opt.report, report_html(document, kept, {}));
-    }
+    if (!opt.report.empty()) write_report(opt.report, document, std::move(kept), {});
   } catch (const geograsp::Error& e) {
     spdlog::error("{}", e.what());
     return kExitInput;

@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <iomanip>
+#include <sstream>
 
 #include "geograsp/config.hpp"
 #include "geograsp/errors.hpp"
@@ -125,6 +127,13 @@ std::string pretty(const json& v) {
   std::string out;
   pretty(v, 0, out);
   return out + "\n";
+}
+
+std::string cell(const json& value, int decimals) {
+  if (!value.is_number()) return "-";
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(decimals) << value.get<double>();
+  return o.str();
 }
 
 std::string stem(const std::string& path) {

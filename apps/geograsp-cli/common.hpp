@@ -57,4 +57,7 @@ std::string pretty(const nlohmann::json& value);
 
 std::string stem(const std::string& path);
 
+/// A JSON number with `decimals` decimals, "-" when it is not a number (tables, reports).
+std::string cell(const nlohmann::json& value, int decimals);
+
 }  // namespace cli

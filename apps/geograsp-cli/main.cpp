@@ -63,7 +63,7 @@ std::string table_text(const json& doc) {
     o << std::setw(4) << obj["id"].get<int>() << std::setw(8) << obj["points"].get<int>() << "  " << std::left
       << std::setw(15) << obj["status"].get<std::string>() << std::right;
     const auto dist = obj["distance_to_camera_m"];
-    o << std::setw(8) << (dist.is_number() ? fixed(dist.get<double>(), 3) : "-");
+    o << std::setw(8) << cell(dist, 3);
     if (obj["grasps"].empty()) {
       o << "  " << obj["message"].get<std::string>() << "\n";
       continue;

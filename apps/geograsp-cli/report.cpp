@@ -1,5 +1,7 @@
 #include "report.hpp"
 
+#include "common.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -39,13 +41,6 @@ std::string base64(const std::string& bytes) {
     out += i + 2 < bytes.size() ? kDigits[v & 63] : '=';
   }
   return out;
-}
-
-std::string num(const json& v, int decimals) {
-  if (!v.is_number()) return "-";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v.get<double>());
-  return buf;
 }
 
 // A plot frame 560 x 300 with axes, ticks and labels; points in data units.
@@ -107,11 +102,11 @@ std::string summary_table(const json& summary) {
        "<th>mean best rank</th><th>mean time (ms)</th><th>reference: median (mm)</th><th>within 10 mm</th></tr>";
   auto row = [&](const std::string& name, const json& s) {
     const json ref = s.value("reference", json::object());
-    o << "<tr><td>" << escape(name) << "</td><td>" << num(s.value("clouds", json()), 0) << "</td><td>"
-      << num(s.value("failures", json()), 0) << "</td><td>" << num(s.value("objects", json()), 0) << "</td><td>"
-      << num(s.value("objects_ok_share", json()), 2) << "</td><td>" << num(s.value("mean_best_rank", json()), 2)
-      << "</td><td>" << num(s.value("mean_time_ms", json()), 1) << "</td><td>" << num(ref.value("median_mm", json()), 1)
-      << "</td><td>" << num(ref.value("within_10mm", json()), 2) << "</td></tr>";
+    o << "<tr><td>" << escape(name) << "</td><td>" << cell(s.value("clouds", json()), 0) << "</td><td>"
+      << cell(s.value("failures", json()), 0) << "</td><td>" << cell(s.value("objects", json()), 0) << "</td><td>"
+      << cell(s.value("objects_ok_share", json()), 2) << "</td><td>" << cell(s.value("mean_best_rank", json()), 2)
+      << "</td><td>" << cell(s.value("mean_time_ms", json()), 1) << "</td><td>" << cell(ref.value("median_mm", json()), 1)
+      << "</td><td>" << cell(ref.value("within_10mm", json()), 2) << "</td></tr>";
   };
   for (auto it = summary["by_name"].begin(); it != summary["by_name"].end(); ++it) row(it.key(), it.value());
   row("(all)", summary["overall"]);
@@ -174,8 +169,8 @@ std::string report_html(const json& summary, const std::vector<json>& records,
     << "</header><main>\n<h2>Summary</h2>\n"
     << summary_table(summary);
   if (summary.contains("truth") && summary["truth"].is_object())
-    h << "<p>Against ground truth: success rate " << num(summary["truth"].value("success_rate", json()), 2)
-      << ", segmentation recall " << num(summary["truth"].value("segmentation_recall", json()), 2) << ".</p>\n";
+    h << "<p>Against ground truth: success rate " << cell(summary["truth"].value("success_rate", json()), 2)
+      << ", segmentation recall " << cell(summary["truth"].value("segmentation_recall", json()), 2) << ".</p>\n";
   h << "<h2>Plots</h2>\n";
   if (!times.empty()) {
     double max_points = 0, max_ms = 0;

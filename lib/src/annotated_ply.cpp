@@ -4,8 +4,8 @@
 #include <sstream>
 #include <vector>
 
-#include "geograsp/crop.hpp"
 #include "geograsp/render.hpp"
+#include "render_detail.hpp"
 
 namespace geograsp {
 namespace {
@@ -58,20 +58,11 @@ void put(std::string& out, const void* p, std::size_t n) { out.append(static_cas
 }  // namespace
 
 std::string annotated_ply(const LoadedCloud& input, const SceneResult& result, const Settings& settings) {
-  std::vector<Vec3> pts(input.cloud.points);
-  const Eigen::Isometry3f T = result.frame.T_camera_cloud.cast<float>();
-  for (Vec3& p : pts) p = T * p;
-  std::vector<char> inside(pts.size(), 0);
-  for (std::uint32_t i : crop(pts, settings.crop)) inside[i] = 1;
-
+  const std::vector<Vec3> pts = detail::camera_points(input.cloud, result);
+  const std::vector<std::int64_t> colour = detail::point_colours(pts, result, settings);
   Mesh mesh;
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    const std::uint32_t label = i < result.labels.size() ? result.labels[i] : 0;
-    if (!inside[i] && label == 0) continue;
-    mesh.vertices.emplace_back(pts[i], label == 1   ? colours::kTable
-                                       : label >= 2 ? colours::object(int(label) - 2)
-                                                    : colours::kOther);
-  }
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (colour[i] >= 0) mesh.vertices.emplace_back(pts[i], std::uint32_t(colour[i]));
   const std::size_t cloud_vertices = mesh.vertices.size();
   std::size_t markers = 0;
   for (const ObjectResult& o : result.objects) {

@@ -11,6 +11,7 @@
 
 #include "geograsp/crop.hpp"
 #include "geograsp/errors.hpp"
+#include "render_detail.hpp"
 
 namespace geograsp {
 
@@ -27,19 +28,15 @@ bool View::project(const Eigen::Vector3d& p_camera, Eigen::Vector2d& uv) const {
   return uv.allFinite();
 }
 
-namespace {
-
-// The cloud's points in the camera frame.
-std::vector<Vec3> camera_points(const Cloud& cloud, const SceneResult& result) {
+std::vector<Vec3> detail::camera_points(const Cloud& cloud, const SceneResult& result) {
   std::vector<Vec3> pts(cloud.points);
   const Eigen::Isometry3f T = result.frame.T_camera_cloud.cast<float>();
   for (Vec3& p : pts) p = T * p;
   return pts;
 }
 
-// Each point's colour, 0xRRGGBB, or -1 to leave it out (outside the crop box).
-std::vector<std::int64_t> point_colours(const std::vector<Vec3>& pts, const SceneResult& result,
-                                        const Settings& settings) {
+std::vector<std::int64_t> detail::point_colours(const std::vector<Vec3>& pts, const SceneResult& result,
+                                                const Settings& settings) {
   std::vector<std::int64_t> colour(pts.size(), -1);
   for (std::uint32_t i : crop(pts, settings.crop)) colour[i] = colours::kOther;
   for (std::size_t i = 0; i < pts.size() && i < result.labels.size(); ++i) {
@@ -48,6 +45,11 @@ std::vector<std::int64_t> point_colours(const std::vector<Vec3>& pts, const Scen
   }
   return colour;
 }
+
+namespace {
+
+using detail::camera_points;
+using detail::point_colours;
 
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
@@ -110,19 +112,20 @@ void draw_splats(cairo_surface_t* surface, const View& view, const std::vector<V
   unsigned char* data = cairo_image_surface_get_data(surface);
   const int stride = cairo_image_surface_get_stride(surface), W = view.width_px, H = view.height_px;
   std::vector<float> depth(std::size_t(W) * std::size_t(H), std::numeric_limits<float>::infinity());
+  std::vector<std::pair<Eigen::Vector3d, std::uint32_t>> drawn;  // view-frame point, colour
   std::vector<double> zs;
   for (std::size_t i = 0; i < pts.size(); ++i)
-    if (colour[i] >= 0) zs.push_back((view.T_view_camera * pts[i].cast<double>()).z());
+    if (colour[i] >= 0) {
+      drawn.emplace_back(view.T_view_camera * pts[i].cast<double>(), std::uint32_t(colour[i]));
+      zs.push_back(drawn.back().first.z());
+    }
   const double z0 = quantile(zs, 0.02), z1 = std::max(quantile(zs, 0.98), z0 + 1e-3);
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    if (colour[i] < 0) continue;
-    const Eigen::Vector3d p = view.T_view_camera * pts[i].cast<double>();
+  for (const auto& [p, c] : drawn) {
     if (!(p.z() > 0.05)) continue;
     const double u = view.f_px * p.x() / p.z() + view.cx_px, v = view.f_px * p.y() / p.z() + view.cy_px;
     if (!(u > -50 && u < W + 50 && v > -50 && v < H + 50)) continue;
     const int half = std::min(12, int(view.f_px * splat_m / (2 * p.z())));
     const double shade = 1.0 - 0.5 * std::clamp((p.z() - z0) / (z1 - z0), 0.0, 1.0);
-    const std::uint32_t c = std::uint32_t(colour[i]);
     const std::uint32_t pixel = 0xff000000u | (std::uint32_t(((c >> 16) & 0xff) * shade) << 16) |
                                 (std::uint32_t(((c >> 8) & 0xff) * shade) << 8) | std::uint32_t((c & 0xff) * shade);
     const int iu = int(std::lround(u)), iv = int(std::lround(v));
