@@ -27,6 +27,10 @@ add_library(geograsp
 target_include_directories(geograsp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(geograsp PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE liblzf::liblzf)
 target_compile_options(geograsp PRIVATE -Wall -Wextra -Wpedantic)
+# -fno-math-errno: sqrt becomes one instruction the compiler can vectorize (the
+# outlier filter's distance sums); nothing reads errno. -ffp-contract=off: no
+# fused multiply-adds, so results do not depend on the target's instructions.
+target_compile_options(geograsp PRIVATE -fno-math-errno -ffp-contract=off)
 
 # Virtual depth camera over simple shapes: clouds with a known answer for the
 # tests (and the bundled object set).

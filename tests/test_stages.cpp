@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <catch2/catch.hpp>
+#include <limits>
 #include <random>
 #include <set>
 
@@ -364,11 +365,12 @@ TEST_CASE("image-plane grid k-NN sums equal the k-d tree's, or decline", "[stage
     REQUIRE(detail::ViewGrid::usable(pts));
     const detail::ViewGrid grid(pts);
     const detail::KdTree tree(pts);
+    const detail::RootSum root_sum(pts, 51);
     std::vector<double> b;
     // The outlier filter's sums (visited cell by cell, with carried bounds): bit for bit the k-d tree's.
     std::vector<double> sums;
     std::vector<char> answered;
-    grid.neighbour_distance_sums(50, sums, answered);
+    grid.neighbour_distance_sums(50, root_sum, sums, answered);
     std::size_t unanswered = 0;
     for (std::size_t i = 0; i < pts.size(); ++i) {
       if (!answered[i]) {
@@ -376,9 +378,10 @@ TEST_CASE("image-plane grid k-NN sums equal the k-d tree's, or decline", "[stage
         continue;
       }
       tree.nearest_distances(pts[i], 51, b);
-      double sum = 0;
-      for (std::size_t j = 1; j < b.size(); ++j) sum += std::sqrt(b[j]);
-      REQUIRE(sums[i] == sum);
+      REQUIRE(sums[i] == root_sum(b.data(), b.size()));
+      double plain = 0;
+      for (std::size_t j = 1; j < b.size(); ++j) plain += std::sqrt(b[j]);
+      REQUIRE(sums[i] == Approx(plain).epsilon(1e-12));
     }
     if (all_answered) CHECK(unanswered == 0);
   };
@@ -399,6 +402,28 @@ TEST_CASE("image-plane grid k-NN sums equal the k-d tree's, or decline", "[stage
   for (std::uint32_t i : run.result.objects.at(1).indices) object.push_back(run.loaded.cloud.points[i]);
   check(object, true);
   CHECK_FALSE(detail::ViewGrid::usable({Vec3(0, 0, 1), Vec3(0, 0, 0.01f)}));  // too near the camera
+}
+
+TEST_CASE("distance sums do not depend on the order of their terms", "[stages]") {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-0.2f, 0.2f);
+  std::vector<Vec3> pts;
+  for (int i = 0; i < 500; ++i) pts.push_back(Vec3(u(rng), u(rng), 1 + u(rng)));
+  const detail::RootSum root_sum(pts, 51);
+  std::vector<double> d2;
+  for (int i = 0; i < 51; ++i) d2.push_back((pts[std::size_t(i)] - pts[0]).cast<double>().squaredNorm());
+  const double forward = root_sum(d2.data(), d2.size());
+  double plain = 0;
+  for (double x : d2) plain += std::sqrt(x);
+  CHECK(forward == Approx(plain).epsilon(1e-12));
+  for (int t = 0; t < 20; ++t) {
+    std::shuffle(d2.begin(), d2.end(), rng);
+    REQUIRE(root_sum(d2.data(), d2.size()) == forward);
+    REQUIRE(root_sum(d2.data(), 20, d2.data() + 20, 31) == forward);
+  }
+  // Off the scale (a non-finite distance): the plain sum, not a wrapped integer.
+  d2.push_back(std::numeric_limits<double>::infinity());
+  CHECK(std::isinf(root_sum(d2.data(), d2.size())));
 }
 
 TEST_CASE("one thread or two: the same result", "[stages]") {

@@ -19,11 +19,12 @@ std::vector<std::uint32_t> remove_statistical_outliers(const std::vector<Vec3>& 
 
   // Camera-frame clouds: the image-plane grid (exact, about twice as fast);
   // anything else, or a query the grid cannot bound: the k-d tree.
+  const detail::RootSum root_sum(points, k + 1);
   std::vector<double> mean_distance(n);
   std::vector<char> answered(n, 0);
   if (detail::ViewGrid::usable(points)) {
     const detail::ViewGrid view(points);
-    view.neighbour_distance_sums(k, mean_distance, answered);
+    view.neighbour_distance_sums(k, root_sum, mean_distance, answered);
   }
   std::optional<detail::KdTree> tree;
   std::vector<double> d2;
@@ -33,10 +34,8 @@ std::vector<std::uint32_t> remove_statistical_outliers(const std::vector<Vec3>& 
       continue;
     }
     if (!tree) tree.emplace(points);
-    tree->nearest_distances(points[i], k + 1, d2);  // the point itself comes first, at distance 0
-    double sum = 0.0;
-    for (std::size_t j = 1; j < d2.size(); ++j) sum += std::sqrt(d2[j]);
-    mean_distance[i] = sum / double(k);
+    tree->nearest_distances(points[i], k + 1, d2);  // the point itself among them, at distance 0
+    mean_distance[i] = root_sum(d2.data(), d2.size()) / double(k);
   }
   double sum = 0.0, sum2 = 0.0;
   for (double d : mean_distance) sum += d, sum2 += d * d;
