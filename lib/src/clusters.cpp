@@ -85,23 +85,29 @@ std::vector<std::vector<std::uint32_t>> euclidean_clusters(const std::vector<Vec
     }
   }
 
-  // Gather members by root cell.
+  // Members by root cell, in candidate order.
   std::vector<std::int64_t> cluster_of(grid.cell_count(), -1);
-  std::vector<std::vector<std::uint32_t>> all;
+  std::vector<std::size_t> sizes;
   for (std::size_t c = 0; c < grid.cell_count(); ++c) {
     const std::uint32_t root = sets.find(std::uint32_t(c));
-    if (cluster_of[root] < 0) {
-      cluster_of[root] = std::int64_t(all.size());
-      all.emplace_back();
+    if (cluster_of[root] < 0) cluster_of[root] = std::int64_t(sizes.size()), sizes.push_back(0);
+    cluster_of[c] = cluster_of[root];
+    sizes[std::size_t(cluster_of[c])] += grid.end(c) - grid.begin(c);
+  }
+  std::vector<std::int64_t> cluster_of_member(candidates.size());
+  for (std::size_t c = 0; c < grid.cell_count(); ++c)
+    for (std::uint32_t sl = grid.begin(c); sl < grid.end(c); ++sl) cluster_of_member[grid.member(sl)] = cluster_of[c];
+  std::vector<std::int64_t> kept(sizes.size(), -1);
+  for (std::size_t k = 0; k < sizes.size(); ++k)
+    if (std::int64_t(sizes[k]) >= s.min_points && std::int64_t(sizes[k]) <= s.max_points) {
+      kept[k] = std::int64_t(clusters.size());
+      clusters.emplace_back().reserve(sizes[k]);
     }
-    auto& members = all[std::size_t(cluster_of[root])];
-    for (std::uint32_t sl = grid.begin(c); sl < grid.end(c); ++sl) members.push_back(candidates[grid.member(sl)]);
-  }
-  for (auto& members : all) {
-    if (std::int64_t(members.size()) < s.min_points || std::int64_t(members.size()) > s.max_points) continue;
-    std::sort(members.begin(), members.end());
-    clusters.push_back(std::move(members));
-  }
+  for (std::size_t m = 0; m < candidates.size(); ++m)
+    if (kept[std::size_t(cluster_of_member[m])] >= 0)
+      clusters[std::size_t(kept[std::size_t(cluster_of_member[m])])].push_back(candidates[m]);
+  if (!std::is_sorted(candidates.begin(), candidates.end()))
+    for (auto& members : clusters) std::sort(members.begin(), members.end());
   std::sort(clusters.begin(), clusters.end(), [](const auto& x, const auto& y) {
     return x.size() != y.size() ? x.size() > y.size() : x.front() < y.front();
   });

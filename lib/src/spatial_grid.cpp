@@ -37,44 +37,49 @@ std::size_t SpatialGrid::slot_of(std::uint64_t key) const {
 SpatialGrid::SpatialGrid(const std::vector<Vec3>& points, const std::vector<std::uint32_t>& indices, float cell_m)
     : inv_cell_(1.0f / cell_m) {
   const std::size_t n = indices.size();
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(n);
-  for (std::size_t m = 0; m < n; ++m) keyed[m] = {pack(coords_of(points[indices[m]])), std::uint32_t(m)};
-  std::sort(keyed.begin(), keyed.end());  // by cell, then by member: a fixed order
-
-  members_.resize(n);
-  points_.resize(n);
-  for (std::size_t s = 0; s < n; ++s) {
-    if (s == 0 || keyed[s].first != keyed[s - 1].first) {
-      start_.push_back(std::uint32_t(s));
-      const std::uint64_t k = keyed[s].first;
-      coords_.push_back({std::int32_t(k >> 42) - kHalfRange, std::int32_t((k >> 21) & 0x1FFFFF) - kHalfRange,
-                         std::int32_t(k & 0x1FFFFF) - kHalfRange});
-    }
-    members_[s] = keyed[s].second;
-    points_[s] = points[indices[keyed[s].second]];
-  }
-  start_.push_back(std::uint32_t(n));
-
   std::size_t capacity = 16;
   int bits = 4;
-  while (capacity < 2 * coords_.size()) capacity <<= 1, ++bits;
+  while (capacity < 2 * n) capacity <<= 1, ++bits;
   mask_ = capacity - 1;
   shift_ = 64 - bits;
-  table_.assign(capacity, -1);
-  for (std::size_t c = 0; c < coords_.size(); ++c) {
-    std::size_t s = slot_of(pack(coords_[c]));
-    while (table_[s] >= 0) s = (s + 1) & mask_;
-    table_[s] = std::int32_t(c);
+  table_.assign(capacity, Slot{0, -1});
+
+  // Cells numbered in the order their first member comes (a fixed order), by
+  // hashing; then the members counted into place, in member order per cell.
+  std::vector<std::int32_t> cell_of(n);
+  std::vector<std::uint32_t> count;
+  for (std::size_t m = 0; m < n; ++m) {
+    const std::uint64_t key = pack(coords_of(points[indices[m]]));
+    std::size_t s = slot_of(key);
+    while (table_[s].cell >= 0 && table_[s].key != key) s = (s + 1) & mask_;
+    if (table_[s].cell < 0) {
+      table_[s] = {key, std::int32_t(keys_.size())};
+      keys_.push_back(key);
+      coords_.push_back({std::int32_t(key >> 42) - kHalfRange, std::int32_t((key >> 21) & 0x1FFFFF) - kHalfRange,
+                         std::int32_t(key & 0x1FFFFF) - kHalfRange});
+      count.push_back(0);
+    }
+    cell_of[m] = table_[s].cell;
+    ++count[std::size_t(table_[s].cell)];
+  }
+  start_.assign(keys_.size() + 1, 0);
+  for (std::size_t c = 0; c < keys_.size(); ++c) start_[c + 1] = start_[c] + count[c];
+  members_.resize(n);
+  points_.resize(n);
+  std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
+  for (std::size_t m = 0; m < n; ++m) {
+    const std::uint32_t slot = fill[std::size_t(cell_of[m])]++;
+    members_[slot] = std::uint32_t(m);
+    points_[slot] = points[indices[m]];
   }
 }
 
 std::int64_t SpatialGrid::find(const Coords& c) const {
-  if (coords_.empty()) return -1;
+  if (keys_.empty()) return -1;
   const std::uint64_t key = pack(c);
   for (std::size_t s = slot_of(key);; s = (s + 1) & mask_) {
-    const std::int32_t cell = table_[s];
-    if (cell < 0) return -1;
-    if (coords_[cell] == c) return cell;
+    if (table_[s].cell < 0) return -1;
+    if (table_[s].key == key) return table_[s].cell;
   }
 }
 

@@ -1,6 +1,7 @@
 // A uniform grid over a subset of points, hashed by cell: the search structure
-// of the clustering and outlier stages. Cells and their points are kept in a
-// fixed order, so every query gives the same answer on every run.
+// of the clustering stage. Cells are numbered in the order of their first
+// member and hold their points in member order, so every query gives the same
+// answer on every run.
 #pragma once
 
 #include <array>
@@ -31,11 +32,16 @@ class SpatialGrid {
 
  private:
   float inv_cell_;
-  std::vector<Coords> coords_;          // one per occupied cell, in key order
+  struct Slot {
+    std::uint64_t key;
+    std::int32_t cell;  // -1: empty
+  };
+  std::vector<Coords> coords_;          // one per occupied cell
+  std::vector<std::uint64_t> keys_;     // packed coordinates of each cell
   std::vector<std::uint32_t> start_;    // cell c holds slots [start_[c], start_[c+1])
   std::vector<std::uint32_t> members_;  // member of each slot
   std::vector<Vec3> points_;            // coordinates of each slot
-  std::vector<std::int32_t> table_;     // open-addressing hash of cell coordinates -> cell, -1 empty
+  std::vector<Slot> table_;             // open-addressing hash of packed coordinates -> cell
   std::uint64_t mask_ = 0;
   int shift_ = 60;  // 64 - log2(table size)
 
