@@ -2,6 +2,7 @@
 add_library(geograsp
   src/io.cpp
   src/io_pcd.cpp
+  src/lzf.cpp
   src/io_ply.cpp
   src/config.cpp
   src/frames.cpp

@@ -21,7 +21,7 @@ add_executable(geograsp_tests
   test_render.cpp
   fuzz/targets.cpp
 )
-target_link_libraries(geograsp_tests PRIVATE geograsp geograsp_render geograsp_synth Catch2::Catch2 ${PCL_LIBRARIES}
+target_link_libraries(geograsp_tests PRIVATE geograsp geograsp_render geograsp_synth Catch2::Catch2 liblzf::liblzf ${PCL_LIBRARIES}
   PkgConfig::CAIRO)  # the render tests decode PNGs with cairo's reader
 target_include_directories(geograsp_tests PRIVATE ${PCL_INCLUDE_DIRS} ${CMAKE_CURRENT_SOURCE_DIR}
   ${PROJECT_SOURCE_DIR}/lib/src)  # internal headers (search structures) are tested too

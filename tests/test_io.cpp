@@ -7,11 +7,15 @@
 
 #include <catch2/catch.hpp>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <random>
 
+#include <lzf.h>
+
 #include "geograsp/errors.hpp"
 #include "helpers.hpp"
+#include "lzf.hpp"
 
 using namespace geograsp;
 
@@ -242,6 +246,48 @@ TEST_CASE("bad files fail with one line that names the file", "[io][bad-input]")
   CHECK(error_of(dir.file("nv.ply")).find("no vertex element") != std::string::npos);
   write_bytes(dir.file("ne.ply"), "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n");
   CHECK(error_of(dir.file("ne.ply")).find("end_header") != std::string::npos);
+}
+
+TEST_CASE("our LZF decoder accepts and decodes exactly what liblzf does", "[io][bad-input]") {
+  // The compressed blocks of the shipped binary_compressed clouds, whole, then
+  // their first 64 kB (cut at a whole operation or not) with bytes changed.
+  std::mt19937 rng(3);
+  std::size_t blocks = 0;
+  for (const char* path : {"data/samples/real/osd_learn33.pcd", "data/samples/real/table_scene_mug_stereo_textured.pcd",
+                           "data/samples/objects/apple_on_side.pcd"}) {
+    const std::string bytes = read_bytes(test::source_path(path));
+    const std::string tag = "DATA binary_compressed\n";
+    const std::size_t at = bytes.find(tag);
+    REQUIRE(at != std::string::npos);
+    const auto* block = reinterpret_cast<const unsigned char*>(bytes.data()) + at + tag.size();
+    std::uint32_t compressed = 0, size = 0;
+    std::memcpy(&compressed, block, 4);
+    std::memcpy(&size, block + 4, 4);
+    std::vector<unsigned char> stream(block + 8, block + 8 + compressed), ours(size), theirs(size);
+    REQUIRE(detail::lzf_decompress(stream.data(), stream.size(), ours.data(), size));
+    REQUIRE(::lzf_decompress(stream.data(), unsigned(stream.size()), theirs.data(), size) == size);
+    REQUIRE(ours == theirs);
+    ++blocks;
+    stream.resize(std::min<std::size_t>(stream.size(), 65536));
+    for (int trial = 0; trial < 300; ++trial) {
+      std::vector<unsigned char> s = stream;
+      s.resize(std::uniform_int_distribution<std::size_t>(1, s.size())(rng));
+      for (int k = 0; k < trial % 4; ++k) s[rng() % s.size()] = static_cast<unsigned char>(rng());
+      const std::size_t out_size = std::uniform_int_distribution<std::size_t>(1, 4 * s.size())(rng);
+      std::vector<unsigned char> a(out_size), b(out_size);
+      const bool ok = detail::lzf_decompress(s.data(), s.size(), a.data(), out_size);
+      const unsigned got = ::lzf_decompress(s.data(), unsigned(s.size()), b.data(), unsigned(out_size));
+      REQUIRE(ok == (got == out_size));
+      if (ok) REQUIRE(a == b);
+    }
+  }
+  CHECK(blocks == 3);
+  // An empty stream decodes to nothing; a back-reference before the start fails.
+  unsigned char none[1] = {0};
+  CHECK_FALSE(detail::lzf_decompress(none, 0, none, 1));
+  const unsigned char before[] = {0, 7, 0x20, 5};
+  unsigned char out[16];
+  CHECK_FALSE(detail::lzf_decompress(before, sizeof before, out, 4));
 }
 
 TEST_CASE("the point limit is configurable", "[io]") {

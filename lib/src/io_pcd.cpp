@@ -1,6 +1,5 @@
 // PCD reader (ascii, binary, binary_compressed). Every header value is checked
 // against the bytes that follow before anything is allocated.
-#include <lzf.h>
 #include <sys/mman.h>
 
 #include <algorithm>
@@ -9,6 +8,7 @@
 #include <memory>
 
 #include "io_detail.hpp"
+#include "lzf.hpp"
 
 namespace geograsp::detail {
 namespace {
@@ -202,8 +202,8 @@ LoadedCloud parse_pcd(std::string_view bytes, const std::string& name, const Rea
                      std::to_string(uncompressed));
     decompressed.reset(new char[uncompressed]);
     prefault(decompressed.get(), uncompressed);
-    const unsigned int got = lzf_decompress(base + 8, compressed, decompressed.get(), uncompressed);
-    if (got != uncompressed) fail(name, "corrupted: the compressed block does not decompress");
+    if (!lzf_decompress(base + 8, compressed, reinterpret_cast<unsigned char*>(decompressed.get()), uncompressed))
+      fail(name, "corrupted: the compressed block does not decompress");
     block = reinterpret_cast<const unsigned char*>(decompressed.get());
     columns = true;
   }
@@ -261,27 +261,42 @@ LoadedCloud parse_pcd(std::string_view bytes, const std::string& name, const Rea
     return out;
   }
 
-  auto at = [&](const Field& f, std::size_t i) {
-    return columns ? block + f.offset * n + i * std::size_t(f.size) * f.count : block + i * point_size + f.offset;
-  };
-  // The common case, float x y z: straight copies (column or row stride).
-  const bool floats = fx->size == 4 && fy->size == 4 && fz->size == 4 && fx->type == 'F' && fy->type == 'F' &&
-                      fz->type == 'F';
-  for (std::size_t i = 0; i < n; ++i) {
-    if (floats) {
+  // Field f of point i is at first(f) + i * step(f), in either binary layout.
+  const auto start = [&](const Field& f) { return columns ? block + f.offset * n : block + f.offset; };
+  const auto step = [&](const Field& f) { return columns ? std::size_t(f.size) * f.count : point_size; };
+  const auto is = [](const Field* f, char type, int size) { return f->type == type && f->size == size; };
+  // The common cases, float x y z, 32-bit colour and unsigned 32-bit labels, are
+  // copied straight; any other type converted.
+  const unsigned char *px = start(*fx), *py = start(*fy), *pz = start(*fz);
+  const std::size_t sx = step(*fx), sy = step(*fy), sz = step(*fz);
+  if (is(fx, 'F', 4) && is(fy, 'F', 4) && is(fz, 'F', 4)) {
+    for (std::size_t i = 0; i < n; ++i) {
       float xyz[3];
-      std::memcpy(&xyz[0], at(*fx, i), 4);
-      std::memcpy(&xyz[1], at(*fy, i), 4);
-      std::memcpy(&xyz[2], at(*fz, i), 4);
+      std::memcpy(&xyz[0], px + i * sx, 4);
+      std::memcpy(&xyz[1], py + i * sy, 4);
+      std::memcpy(&xyz[2], pz + i * sz, 4);
       c.points[i] = Vec3(xyz[0], xyz[1], xyz[2]);
-    } else {
-      c.points[i] = Vec3(float(read_scalar(at(*fx, i), fx->size, 'F')), float(read_scalar(at(*fy, i), fy->size, 'F')),
-                         float(read_scalar(at(*fz, i), fz->size, 'F')));
     }
-    if (frgb) c.rgba[i] = read_bits32(at(*frgb, i));
-    if (flabel) {
-      const double v = read_scalar(at(*flabel, i), flabel->size, flabel->type);
-      c.labels[i] = std::isfinite(v) ? std::uint32_t(std::clamp(v, 0.0, 4294967295.0)) : 0u;
+  } else {
+    for (std::size_t i = 0; i < n; ++i)
+      c.points[i] = Vec3(float(read_scalar(px + i * sx, fx->size, 'F')), float(read_scalar(py + i * sy, fy->size, 'F')),
+                         float(read_scalar(pz + i * sz, fz->size, 'F')));
+  }
+  if (frgb) {
+    const unsigned char* p = start(*frgb);
+    const std::size_t st = step(*frgb);
+    for (std::size_t i = 0; i < n; ++i) c.rgba[i] = read_bits32(p + i * st);
+  }
+  if (flabel) {
+    const unsigned char* p = start(*flabel);
+    const std::size_t st = step(*flabel);
+    if (is(flabel, 'U', 4)) {
+      for (std::size_t i = 0; i < n; ++i) std::memcpy(&c.labels[i], p + i * st, 4);
+    } else {
+      for (std::size_t i = 0; i < n; ++i) {
+        const double v = read_scalar(p + i * st, flabel->size, flabel->type);
+        c.labels[i] = std::isfinite(v) ? std::uint32_t(std::clamp(v, 0.0, 4294967295.0)) : 0u;
+      }
     }
   }
   return out;

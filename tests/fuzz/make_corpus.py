@@ -49,6 +49,30 @@ def lzf_literal(raw):
     return bytes(out_)
 
 
+def lzf_prefix(stream, limit):
+    """The longest prefix of an LZF stream made of whole operations within
+    limit bytes, and the size it decodes to."""
+    i = size = 0
+    while i < len(stream):
+        ctrl = stream[i]
+        if ctrl < 32:
+            step, out_ = 1 + ctrl + 1, ctrl + 1
+        else:
+            n = ctrl >> 5
+            step = 3 if n == 7 else 2
+            out_ = (n + stream[i + 1] if n == 7 else n) + 2
+        if i + step > limit:
+            break
+        i += step
+        size += out_
+    return stream[:i], size
+
+
+def lzf_seed(stream, size):
+    """An input of the lzf fuzz target: the expected size (as the target reads it), then the stream."""
+    return struct.pack("<I", size - 1) + stream
+
+
 def read_sample_xyz(path, limit):
     """x, y, z of `limit` finite points spread over of a binary_compressed sample (fields x y z ...)."""
     data = open(path, "rb").read()
@@ -143,6 +167,15 @@ def main():
                        ("object.json", '{"contacts": [[0,0,1],[0.1,0,1]]}'),
                        ("five.txt", "1,2,3,4,5"), ("nan.txt", "nan,0,1,0,0,1"), ("word.txt", "a b c d e f")]:
         put("reference", name, text)
+
+    # LZF: the start of the shipped sample's compressed block, literals only,
+    # and a run made by a back-reference one byte behind.
+    block = whole[whole.index(b"DATA binary_compressed\n") + len(b"DATA binary_compressed\n") + 8:]
+    stream, size = lzf_prefix(block, 4096)
+    put("lzf", "sample_prefix", lzf_seed(stream, size))
+    put("lzf", "literals", lzf_seed(lzf_literal(bytes(range(100))), 100))
+    put("lzf", "run_of_one_byte", lzf_seed(bytes([0, 7, 0xe0, 40, 0]), 1 + 49))
+    put("lzf", "short_refs", lzf_seed(bytes([3, 1, 2, 3, 4, 0x20, 3, 0x40, 1]), 4 + 3 + 4))
 
     # Whole method: the sample's points in each encoding of targets.cpp.
     put("grasp", "floats_sample", bytes([0x00, 0x00]) + b"".join(struct.pack("<3f", *p) for p in pts))

@@ -1,5 +1,7 @@
 #include "targets.hpp"
 
+#include <lzf.h>
+
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -13,6 +15,7 @@
 #include "geograsp/json.hpp"
 #include "geograsp/pipeline.hpp"
 #include "io_detail.hpp"
+#include "lzf.hpp"
 
 namespace fuzz {
 namespace {
@@ -248,12 +251,29 @@ void check_scene(const geograsp::SceneResult& result, const nlohmann::json& docu
   check_document(document);
 }
 
+// The first 4 bytes (little endian, capped at 1 MB) are the expected size, the
+// rest an LZF stream: our decoder must accept exactly what liblzf decodes to
+// that size, with the same bytes. (liblzf reads past an empty input: skipped.)
+void lzf(const std::uint8_t* data, std::size_t size) {
+  if (size < 5) return;
+  std::uint32_t expected = 0;
+  std::memcpy(&expected, data, 4);
+  expected = expected % (1u << 20) + 1;
+  std::vector<unsigned char> ours(expected), theirs(expected);
+  const bool ok = geograsp::detail::lzf_decompress(data + 4, size - 4, ours.data(), expected);
+  const unsigned got = ::lzf_decompress(data + 4, unsigned(size - 4), theirs.data(), expected);
+  require(ok == (got == expected), std::string("the decoders disagree: ours ") + (ok ? "accepts" : "rejects") +
+                                       ", liblzf decodes " + std::to_string(got) + " of " + std::to_string(expected));
+  require(!ok || ours == theirs, "the decoders give different bytes");
+}
+
 Target target(const std::string& name) {
   if (name == "pcd") return &pcd;
   if (name == "ply") return &ply;
   if (name == "config") return &config;
   if (name == "reference") return &reference;
   if (name == "grasp") return &grasp;
+  if (name == "lzf") return &lzf;
   return nullptr;
 }
 

@@ -28,6 +28,7 @@ void ply(const std::uint8_t* data, std::size_t size);        ///< the PLY reader
 void config(const std::uint8_t* data, std::size_t size);     ///< a config document, then --set lines
 void reference(const std::uint8_t* data, std::size_t size);  ///< the reference-grasp file parser
 void grasp(const std::uint8_t* data, std::size_t size);      ///< a small cloud through the whole method
+void lzf(const std::uint8_t* data, std::size_t size);        ///< our LZF decoder against liblzf's
 
 /// The promises a scene result and its JSON document keep whatever the input:
 /// every object with a status other than ok has a message; every number of a
