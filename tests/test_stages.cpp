@@ -427,7 +427,8 @@ TEST_CASE("distance sums do not depend on the order of their terms", "[stages]")
 }
 
 TEST_CASE("one thread or two: the same result", "[stages]") {
-  for (const std::string name : {"osd_learn33.pcd", "osd_learn40.pcd"}) {
+  // osd_learn20 is one object: its outlier filter is shared between the threads.
+  for (const std::string name : {"osd_learn33.pcd", "osd_learn40.pcd", "osd_learn20.pcd"}) {
     const test::Run one = test::run_file(test::sample(name), {"compute.threads=1", "output.timings=false"});
     const test::Run two = test::run_file(test::sample(name), {"compute.threads=2", "output.timings=false"});
     REQUIRE(one.result.objects.size() == two.result.objects.size());
@@ -442,5 +443,13 @@ TEST_CASE("one thread or two: the same result", "[stages]") {
       }
     }
     CHECK(one.result.pick_order == two.result.pick_order);
+  }
+  // The outlier filter on 1 to 4 threads, object by object.
+  const test::Run run = test::run_file(test::sample("osd_learn33.pcd"), {"hand.enabled=false"});
+  for (const ObjectResult& o : run.result.objects) {
+    std::vector<Vec3> object;
+    for (std::uint32_t i : o.indices) object.push_back(run.loaded.cloud.points[i]);
+    const auto kept = remove_statistical_outliers(object, 50, 1.0, 1);
+    for (int threads : {2, 3, 4}) CHECK(remove_statistical_outliers(object, 50, 1.0, threads) == kept);
   }
 }

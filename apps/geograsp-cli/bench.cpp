@@ -119,27 +119,36 @@ int run_bench(const BenchOptions& opt) {
 
   // One object of 2-5k points after segmentation, through ranking (the paper's Table 3 measure).
   {
-    std::vector<double> per_object;
-    std::size_t points = 0, n = 0;
+    std::vector<std::vector<geograsp::Vec3>> objects;
+    std::vector<geograsp::Vec3> normals;
+    std::size_t points = 0;
+    geograsp::Settings s = base;
+    s.hand.enabled = false;
     for (const std::string& f : clouds_in(root + "/objects")) {
       const geograsp::LoadedCloud loaded = geograsp::read_cloud(f);
-      geograsp::Settings s = base;
-      s.hand.enabled = false;
       const geograsp::SceneResult res = geograsp::compute_grasps(loaded.cloud, geograsp::CameraFrame{}, s);
       for (const auto& o : res.objects) {
         if (o.indices.size() < 2000 || o.indices.size() > 5000) continue;
-        std::vector<geograsp::Vec3> pts;
-        for (std::uint32_t i : o.indices) pts.push_back(loaded.cloud.points[i]);
-        std::vector<double> t;
-        for (int r = 0; r < opt.repeat; ++r) t.push_back(geograsp::grasp_object(pts, res.table_normal, s.grasp).time_ms);
-        per_object.push_back(median(t));
-        points += pts.size(), ++n;
+        objects.emplace_back();
+        for (std::uint32_t i : o.indices) objects.back().push_back(loaded.cloud.points[i]);
+        normals.push_back(res.table_normal);
+        points += o.indices.size();
       }
     }
-    std::printf("\none object after segmentation, through ranking: %zu objects of 2,000-5,000 points (mean %.0f): "
-                "median %.2f ms, max %.2f ms\n",
-                n, n ? double(points) / double(n) : 0.0, median(per_object),
-                per_object.empty() ? 0.0 : *std::max_element(per_object.begin(), per_object.end()));
+    const std::size_t n = objects.size();
+    for (int threads : {1, 2}) {
+      std::vector<double> per_object;
+      for (std::size_t k = 0; k < n; ++k) {
+        std::vector<double> t;
+        for (int r = 0; r < opt.repeat; ++r)
+          t.push_back(geograsp::grasp_object(objects[k], normals[k], s.grasp, threads).time_ms);
+        per_object.push_back(median(t));
+      }
+      std::printf("%sone object after segmentation, through ranking, %d thread%s: %zu objects of 2,000-5,000 points "
+                  "(mean %.0f): median %.2f ms, max %.2f ms\n",
+                  threads == 1 ? "\n" : "", threads, threads > 1 ? "s" : "", n, n ? double(points) / double(n) : 0.0,
+                  median(per_object), per_object.empty() ? 0.0 : *std::max_element(per_object.begin(), per_object.end()));
+    }
   }
 
   // Scaling: scene size (camera resolution) and number of objects.

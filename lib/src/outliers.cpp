@@ -11,7 +11,7 @@
 namespace geograsp {
 
 std::vector<std::uint32_t> remove_statistical_outliers(const std::vector<Vec3>& points, std::size_t k,
-                                                       double stddev_mult) {
+                                                       double stddev_mult, int threads) {
   const std::size_t n = points.size();
   std::vector<std::uint32_t> all(n);
   std::iota(all.begin(), all.end(), 0u);
@@ -24,7 +24,7 @@ std::vector<std::uint32_t> remove_statistical_outliers(const std::vector<Vec3>& 
   std::vector<char> answered(n, 0);
   if (detail::ViewGrid::usable(points)) {
     const detail::ViewGrid view(points);
-    view.neighbour_distance_sums(k, root_sum, mean_distance, answered);
+    view.neighbour_distance_sums(k, root_sum, mean_distance, answered, threads);
   }
   std::optional<detail::KdTree> tree;
   std::vector<double> d2;

@@ -12,12 +12,16 @@
 
 namespace geograsp::detail {
 
+/// The number of threads `threads` asks for (0: one per core).
+inline int thread_count(int threads) {
+  return threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency()));
+}
+
 /// Calls f(i) for i in [0, n) on up to `threads` threads (0: one per core).
 /// The first exception thrown by any f is rethrown here after all finish.
 template <class F>
 void parallel_for(std::size_t n, int threads, F&& f) {
-  std::size_t t = threads > 0 ? std::size_t(threads) : std::max(1u, std::thread::hardware_concurrency());
-  t = std::min(t, n);
+  const std::size_t t = std::min(std::size_t(thread_count(threads)), n);
   if (t <= 1) {
     for (std::size_t i = 0; i < n; ++i) f(i);
     return;

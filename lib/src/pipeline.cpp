@@ -69,7 +69,8 @@ const char* to_string(ObjectStatus s) {
   return "unknown";
 }
 
-ObjectResult grasp_object(const std::vector<Vec3>& raw, const Vec3& table_normal, const GraspSettings& s) {
+ObjectResult grasp_object(const std::vector<Vec3>& raw, const Vec3& table_normal, const GraspSettings& s,
+                          int threads) {
   const auto t0 = Clock::now();
   ObjectResult o;
   auto finish = [&](ObjectStatus status, std::string message) {
@@ -81,7 +82,7 @@ ObjectResult grasp_object(const std::vector<Vec3>& raw, const Vec3& table_normal
 
   // 4. Outlier removal, centroid c and main axis v, cutting plane gamma and cutting cloud D.
   std::vector<Vec3> pts;
-  for (std::uint32_t i : remove_statistical_outliers(raw, std::size_t(s.outlier_neighbours), s.outlier_stddev))
+  for (std::uint32_t i : remove_statistical_outliers(raw, std::size_t(s.outlier_neighbours), s.outlier_stddev, threads))
     pts.push_back(raw[i]);
   o.filtered_points = pts.size();
   if (std::int64_t(pts.size()) < s.min_object_points)
@@ -207,11 +208,14 @@ SceneResult compute_grasps(const Cloud& cloud, const CameraFrame& frame, const S
   // 4-9. Each object (in parallel: objects are independent).
   t = Clock::now();
   out.objects.resize(clusters.size());
-  detail::parallel_for(clusters.size(), int(s.compute.threads), [&](std::size_t k) {
+  // Threads to spare beyond one per object go into each object's outlier filter.
+  const int threads = detail::thread_count(int(s.compute.threads));
+  const int per_object = std::max(1, threads / int(std::max<std::size_t>(clusters.size(), 1)));
+  detail::parallel_for(clusters.size(), threads, [&](std::size_t k) {
     std::vector<Vec3> object;
     object.reserve(clusters[k].size());
     for (std::uint32_t i : clusters[k]) object.push_back(pts[i]);
-    out.objects[k] = grasp_object(object, out.table_normal, s.grasp);
+    out.objects[k] = grasp_object(object, out.table_normal, s.grasp, per_object);
   });
   for (std::size_t k = 0; k < clusters.size(); ++k) {
     ObjectResult& o = out.objects[k];

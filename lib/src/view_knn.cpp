@@ -1,5 +1,7 @@
 #include "view_knn.hpp"
 
+#include "parallel.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -15,6 +17,7 @@ constexpr double kRowsPerPoint = 0.25, kColumnsPerRow = 4.0;
 // distances below kInner times it are taken as all among the nearest.
 constexpr double kGrow = 1.1, kInner = 0.9;
 constexpr std::size_t kSmallRing = 48;  // rings up to this size are selected by binning and ranking
+constexpr std::size_t kPointsPerThread = 1000;  // fewer: a thread costs more than it saves
 
 // The need smallest of r[0 .. n) (n <= kSmallRing) into out, by counting each
 // one's rank: no branch to mispredict, unlike a selection algorithm on so few.
@@ -118,7 +121,7 @@ ViewGrid::ViewGrid(const std::vector<Vec3>& points) : pts_(points) {
 }
 
 void ViewGrid::neighbour_distance_sums(std::size_t k, const RootSum& root_sum, std::vector<double>& sums,
-                                       std::vector<char>& answered) const {
+                                       std::vector<char>& answered, int threads) const {
   const std::size_t n = pts_.size(), m = k + 1;
   sums.assign(n, 0.0);
   answered.assign(n, 0);
@@ -134,6 +137,20 @@ void ViewGrid::neighbour_distance_sums(std::size_t k, const RootSum& root_sum, s
     const Vec3& p = pts_[order_[j]];
     xs[j] = p.x(), ys[j] = p.y(), zs[j] = p.z();
   }
+  // The queries in cell order, in one contiguous share per thread; each share
+  // starts afresh, and every answer is exact, so the split changes nothing.
+  const std::size_t shares = std::clamp<std::size_t>(n / kPointsPerThread, 1, std::size_t(std::max(threads, 1)));
+  parallel_for(shares, int(shares), [&](std::size_t share) {
+    answer_queries(std::uint32_t(n * share / shares), std::uint32_t(n * (share + 1) / shares), k, root_sum, xs, ys, zs,
+                   sums, answered);
+  });
+}
+
+void ViewGrid::answer_queries(std::uint32_t first, std::uint32_t last, std::size_t k, const RootSum& root_sum,
+                              const std::vector<double>& xs, const std::vector<double>& ys,
+                              const std::vector<double>& zs, std::vector<double>& sums,
+                              std::vector<char>& answered) const {
+  const std::size_t n = pts_.size(), m = k + 1;
   // Squared distances found in the ball, split at a radius the k-th distance
   // very likely exceeds: the inner ones are (almost always) all among the k + 1
   // nearest, so only the few in the ring between need selecting.
@@ -141,7 +158,7 @@ void ViewGrid::neighbour_distance_sums(std::size_t k, const RootSum& root_sum, s
   double chosen[kSmallRing];
   double previous = 0;  // the k-th distance of the previous query (0: none)
   const double wmax = double(w_) - 0.5, hmax = double(h_) - 0.5;
-  for (std::uint32_t jq = 0; jq < n; ++jq) {
+  for (std::uint32_t jq = first; jq < last; ++jq) {
     const double qx = xs[jq], qy = ys[jq], qz = zs[jq];
     const double u = fx_ * qx / qz - u0_, v = f_ * qy / qz - v0_;
     // Image-plane radius (rows) of the ball of radius d: gain d / (qz - d); the

@@ -39,8 +39,9 @@ class ViewGrid {
   /// could not bound the query (its ball reaches the camera, or cells crowded
   /// with coincident points). Visits the points cell by cell and starts each
   /// query from its neighbour's k-th distance: about 1.2 k candidates each.
+  /// threads > 1 splits the queries (objects of a few thousand points and more).
   void neighbour_distance_sums(std::size_t k, const RootSum& sum, std::vector<double>& sums,
-                               std::vector<char>& answered) const;
+                               std::vector<char>& answered, int threads = 1) const;
 
  private:
   const std::vector<Vec3>& pts_;
@@ -48,6 +49,9 @@ class ViewGrid {
   int w_ = 1, h_ = 1;
   std::vector<std::uint32_t> start_, order_;  // points of cell c: order_[start_[c] .. start_[c+1])
   void cell_of(const Vec3& p, double& u, double& v) const;
+  void answer_queries(std::uint32_t first, std::uint32_t last, std::size_t k, const RootSum& sum,
+                      const std::vector<double>& xs, const std::vector<double>& ys, const std::vector<double>& zs,
+                      std::vector<double>& sums, std::vector<char>& answered) const;
 };
 
 }  // namespace geograsp::detail

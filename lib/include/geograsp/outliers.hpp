@@ -13,8 +13,9 @@
 namespace geograsp {
 
 /// Positions (0 .. points.size()-1, ascending) of the points that are kept.
-/// k == 0, or fewer than k + 1 points, keeps everything.
+/// k == 0, or fewer than k + 1 points, keeps everything. threads > 1 shares
+/// the neighbour searches of large objects; the result is the same.
 std::vector<std::uint32_t> remove_statistical_outliers(const std::vector<Vec3>& points, std::size_t k,
-                                                       double stddev_mult);
+                                                       double stddev_mult, int threads = 1);
 
 }  // namespace geograsp

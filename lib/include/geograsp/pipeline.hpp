@@ -81,7 +81,9 @@ struct SceneResult {
 /// The whole method on one cloud (in its own frame; `frame` maps it to the camera).
 SceneResult compute_grasps(const Cloud& cloud, const CameraFrame& frame, const Settings& settings);
 
-/// Stages 4-9 on one object's points (camera frame).
-ObjectResult grasp_object(const std::vector<Vec3>& points, const Vec3& table_normal, const GraspSettings& settings);
+/// Stages 4-9 on one object's points (camera frame). threads > 1 shares the
+/// outlier filter's searches on large objects; the result does not change.
+ObjectResult grasp_object(const std::vector<Vec3>& points, const Vec3& table_normal, const GraspSettings& settings,
+                          int threads = 1);
 
 }  // namespace geograsp
