@@ -115,6 +115,8 @@ TEST_CASE("Euclidean clusters equal PCL's EuclideanClusterExtraction", "[stages]
     std::vector<std::uint32_t> idx(pts.size());
     std::iota(idx.begin(), idx.end(), 0u);
     const auto ours = euclidean_clusters(pts, idx, s);
+    CHECK(euclidean_clusters(pts, idx, s, 2) == ours);  // shared between threads: the same clusters
+    CHECK(euclidean_clusters(pts, idx, s, 3) == ours);
 
     auto cloud = to_pcl(pts);
     pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);

@@ -5,10 +5,13 @@
 #include <numeric>
 #include <tuple>
 
+#include "parallel.hpp"
 #include "spatial_grid.hpp"
 
 namespace geograsp {
 namespace {
+
+constexpr std::size_t kCellsPerThread = 500;  // fewer: a thread costs more than it saves
 
 struct DisjointSets {
   std::vector<std::uint32_t> parent;
@@ -30,7 +33,7 @@ struct DisjointSets {
 
 std::vector<std::vector<std::uint32_t>> euclidean_clusters(const std::vector<Vec3>& points,
                                                            const std::vector<std::uint32_t>& candidates,
-                                                           const ClusterSettings& s) {
+                                                           const ClusterSettings& s, int threads) {
   std::vector<std::vector<std::uint32_t>> clusters;
   if (candidates.empty()) return clusters;
   const float tol = float(s.tolerance_m);
@@ -67,23 +70,35 @@ std::vector<std::vector<std::uint32_t>> euclidean_clusters(const std::vector<Vec
     return gap.squaredNorm();
   };
 
-  DisjointSets sets(grid.cell_count());
-  for (std::size_t a = 0; a < grid.cell_count(); ++a) {
-    const auto& ca = grid.cell_coords(a);
-    for (const auto& o : offsets) {
-      const std::int64_t b = grid.find({ca[0] + o[0], ca[1] + o[1], ca[2] + o[2]});
-      if (b < 0 || sets.find(std::uint32_t(a)) == sets.find(std::uint32_t(b))) continue;
-      if (box_gap2(a, std::size_t(b)) >= tol2) continue;
-      bool joined = false;
-      for (std::uint32_t i = grid.begin(a); i < grid.end(a) && !joined; ++i)
-        for (std::uint32_t j = grid.begin(b); j < grid.end(b); ++j)
-          if ((grid.point(i) - grid.point(j)).squaredNorm() < tol2) {
-            joined = true;
-            break;
-          }
-      if (joined) sets.unite(std::uint32_t(a), std::uint32_t(b));
+  // Join neighbouring cells with a pair of points within the tolerance; with
+  // threads, each takes a contiguous share of the cells with its own sets, and
+  // the shares' sets are merged: the components are the same.
+  const auto join = [&](std::size_t first, std::size_t last, DisjointSets& sets) {
+    for (std::size_t a = first; a < last; ++a) {
+      const auto& ca = grid.cell_coords(a);
+      for (const auto& o : offsets) {
+        const std::int64_t b = grid.find({ca[0] + o[0], ca[1] + o[1], ca[2] + o[2]});
+        if (b < 0 || sets.find(std::uint32_t(a)) == sets.find(std::uint32_t(b))) continue;
+        if (box_gap2(a, std::size_t(b)) >= tol2) continue;
+        bool joined = false;
+        for (std::uint32_t i = grid.begin(a); i < grid.end(a) && !joined; ++i)
+          for (std::uint32_t j = grid.begin(b); j < grid.end(b); ++j)
+            if ((grid.point(i) - grid.point(j)).squaredNorm() < tol2) {
+              joined = true;
+              break;
+            }
+        if (joined) sets.unite(std::uint32_t(a), std::uint32_t(b));
+      }
     }
-  }
+  };
+  const std::size_t cells = grid.cell_count();
+  const std::size_t shares = std::clamp<std::size_t>(cells / kCellsPerThread, 1, std::size_t(detail::thread_count(threads)));
+  std::vector<DisjointSets> share_sets(shares, DisjointSets(cells));
+  detail::parallel_for(shares, int(shares),
+                       [&](std::size_t t) { join(cells * t / shares, cells * (t + 1) / shares, share_sets[t]); });
+  DisjointSets& sets = share_sets[0];
+  for (std::size_t t = 1; t < shares; ++t)
+    for (std::size_t c = 0; c < cells; ++c) sets.unite(std::uint32_t(c), share_sets[t].find(std::uint32_t(c)));
 
   // Members by root cell, in candidate order.
   std::vector<std::int64_t> cluster_of(grid.cell_count(), -1);

@@ -200,7 +200,7 @@ SceneResult compute_grasps(const Cloud& cloud, const CameraFrame& frame, const S
   t = Clock::now();
   std::vector<std::vector<std::uint32_t>> clusters;
   if (out.table_source == "ransac")
-    clusters = euclidean_clusters(pts, above, s.cluster);
+    clusters = euclidean_clusters(pts, above, s.cluster, int(s.compute.threads));
   else if (!cropped.empty())
     clusters.push_back(cropped);
   out.times.clusters_ms = ms_since(t);

@@ -14,8 +14,9 @@ namespace geograsp {
 
 /// Clusters of points[candidates] with min_points <= size <= max_points, as
 /// cloud indices in ascending order; largest cluster first, ties by first index.
+/// threads > 1 shares the search between threads; the clusters are the same.
 std::vector<std::vector<std::uint32_t>> euclidean_clusters(const std::vector<Vec3>& points,
                                                            const std::vector<std::uint32_t>& candidates,
-                                                           const ClusterSettings& settings);
+                                                           const ClusterSettings& settings, int threads = 1);
 
 }  // namespace geograsp
