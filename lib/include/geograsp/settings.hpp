@@ -331,7 +331,8 @@ void for_each_param(S& s, F&& f) {
   f("truth.min_iou", s.truth.min_iou,
     ParamSpec{"", "A true object counts as segmented (recall) when a found object overlaps it with this IoU.", 0, 1});
   f("compute.threads", s.compute.threads,
-    ParamSpec{"", "Threads for the objects of one cloud (0: one per core); the output is the same for any count. "
+    ParamSpec{"", "Threads for one cloud (0: one per core): its clustering, its objects, and each object's "
+                  "outlier filter when there are fewer objects than threads; the output is the same for any count. "
                   "batch -j N above 1 runs each cloud on one thread.",
               0, 1024});
   f("render.width_px", s.render.width_px, ParamSpec{"px", "Width of grasp --render pictures.", 16, 8192});
