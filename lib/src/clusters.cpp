@@ -92,7 +92,7 @@ std::vector<std::vector<std::uint32_t>> euclidean_clusters(const std::vector<Vec
     }
   };
   const std::size_t cells = grid.cell_count();
-  const std::size_t shares = std::clamp<std::size_t>(cells / kCellsPerThread, 1, std::size_t(detail::thread_count(threads)));
+  const std::size_t shares = detail::share_count(cells, kCellsPerThread, threads);
   std::vector<DisjointSets> share_sets(shares, DisjointSets(cells));
   detail::parallel_for(shares, int(shares),
                        [&](std::size_t t) { join(cells * t / shares, cells * (t + 1) / shares, share_sets[t]); });

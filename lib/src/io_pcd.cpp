@@ -261,7 +261,7 @@ LoadedCloud parse_pcd(std::string_view bytes, const std::string& name, const Rea
     return out;
   }
 
-  // Field f of point i is at first(f) + i * step(f), in either binary layout.
+  // Field f of point i is at start(f) + i * step(f), in either binary layout.
   const auto start = [&](const Field& f) { return columns ? block + f.offset * n : block + f.offset; };
   const auto step = [&](const Field& f) { return columns ? std::size_t(f.size) * f.count : point_size; };
   const auto is = [](const Field* f, char type, int size) { return f->type == type && f->size == size; };

@@ -17,6 +17,13 @@ inline int thread_count(int threads) {
   return threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency()));
 }
 
+/// How many contiguous shares to split `items` into: one per `per_share` items,
+/// at least one, at most the threads `threads` asks for (fewer items per share
+/// cost more in starting a thread than they save).
+inline std::size_t share_count(std::size_t items, std::size_t per_share, int threads) {
+  return std::clamp<std::size_t>(items / per_share, 1, std::size_t(thread_count(threads)));
+}
+
 /// Calls f(i) for i in [0, n) on up to `threads` threads (0: one per core).
 /// The first exception thrown by any f is rethrown here after all finish.
 template <class F>

@@ -53,8 +53,7 @@ SpatialGrid::SpatialGrid(const std::vector<Vec3>& points, const std::vector<std:
     std::size_t s = slot_of(key);
     while (table_[s].cell >= 0 && table_[s].key != key) s = (s + 1) & mask_;
     if (table_[s].cell < 0) {
-      table_[s] = {key, std::int32_t(keys_.size())};
-      keys_.push_back(key);
+      table_[s] = {key, std::int32_t(coords_.size())};
       coords_.push_back({std::int32_t(key >> 42) - kHalfRange, std::int32_t((key >> 21) & 0x1FFFFF) - kHalfRange,
                          std::int32_t(key & 0x1FFFFF) - kHalfRange});
       count.push_back(0);
@@ -62,8 +61,8 @@ SpatialGrid::SpatialGrid(const std::vector<Vec3>& points, const std::vector<std:
     cell_of[m] = table_[s].cell;
     ++count[std::size_t(table_[s].cell)];
   }
-  start_.assign(keys_.size() + 1, 0);
-  for (std::size_t c = 0; c < keys_.size(); ++c) start_[c + 1] = start_[c] + count[c];
+  start_.assign(coords_.size() + 1, 0);
+  for (std::size_t c = 0; c < coords_.size(); ++c) start_[c + 1] = start_[c] + count[c];
   members_.resize(n);
   points_.resize(n);
   std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
@@ -75,7 +74,7 @@ SpatialGrid::SpatialGrid(const std::vector<Vec3>& points, const std::vector<std:
 }
 
 std::int64_t SpatialGrid::find(const Coords& c) const {
-  if (keys_.empty()) return -1;
+  if (coords_.empty()) return -1;
   const std::uint64_t key = pack(c);
   for (std::size_t s = slot_of(key);; s = (s + 1) & mask_) {
     if (table_[s].cell < 0) return -1;

@@ -37,7 +37,6 @@ class SpatialGrid {
     std::int32_t cell;  // -1: empty
   };
   std::vector<Coords> coords_;          // one per occupied cell
-  std::vector<std::uint64_t> keys_;     // packed coordinates of each cell
   std::vector<std::uint32_t> start_;    // cell c holds slots [start_[c], start_[c+1])
   std::vector<std::uint32_t> members_;  // member of each slot
   std::vector<Vec3> points_;            // coordinates of each slot

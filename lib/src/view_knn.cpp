@@ -139,7 +139,7 @@ void ViewGrid::neighbour_distance_sums(std::size_t k, const RootSum& root_sum, s
   }
   // The queries in cell order, in one contiguous share per thread; each share
   // starts afresh, and every answer is exact, so the split changes nothing.
-  const std::size_t shares = std::clamp<std::size_t>(n / kPointsPerThread, 1, std::size_t(std::max(threads, 1)));
+  const std::size_t shares = share_count(n, kPointsPerThread, threads);
   parallel_for(shares, int(shares), [&](std::size_t share) {
     answer_queries(std::uint32_t(n * share / shares), std::uint32_t(n * (share + 1) / shares), k, root_sum, xs, ys, zs,
                    sums, answered);
