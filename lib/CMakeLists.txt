@@ -10,6 +10,7 @@ add_library(geograsp
   src/spatial_grid.cpp
   src/kdtree.cpp
   src/view_knn.cpp
+  src/ball_scan.cpp
   src/crop.cpp
   src/table.cpp
   src/clusters.cpp

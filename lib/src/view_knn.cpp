@@ -1,5 +1,6 @@
 #include "view_knn.hpp"
 
+#include "ball_scan.hpp"
 #include "parallel.hpp"
 
 #include <algorithm>
@@ -121,7 +122,7 @@ ViewGrid::ViewGrid(const std::vector<Vec3>& points) : pts_(points) {
 }
 
 void ViewGrid::neighbour_distance_sums(std::size_t k, const RootSum& root_sum, std::vector<double>& sums,
-                                       std::vector<char>& answered, int threads) const {
+                                       std::vector<char>& answered, int threads, bool simd) const {
   const std::size_t n = pts_.size(), m = k + 1;
   sums.assign(n, 0.0);
   answered.assign(n, 0);
@@ -132,7 +133,7 @@ void ViewGrid::neighbour_distance_sums(std::size_t k, const RootSum& root_sum, s
   for (std::size_t c = 0; c + 1 < start_.size(); ++c)
     if (start_[c + 1] - start_[c] > crowded) return;
   // Coordinates in double, in cell order: contiguous reads.
-  std::vector<double> xs(n), ys(n), zs(n);
+  std::vector<double> xs(n + kScanPadding), ys(n + kScanPadding), zs(n + kScanPadding);
   for (std::size_t j = 0; j < n; ++j) {
     const Vec3& p = pts_[order_[j]];
     xs[j] = p.x(), ys[j] = p.y(), zs[j] = p.z();
@@ -141,25 +142,25 @@ void ViewGrid::neighbour_distance_sums(std::size_t k, const RootSum& root_sum, s
   // starts afresh, and every answer is exact, so the split changes nothing.
   const std::size_t shares = share_count(n, kPointsPerThread, threads);
   parallel_for(shares, int(shares), [&](std::size_t share) {
-    answer_queries(std::uint32_t(n * share / shares), std::uint32_t(n * (share + 1) / shares), k, root_sum, xs, ys, zs,
-                   sums, answered);
+    answer_queries(std::uint32_t(n * share / shares), std::uint32_t(n * (share + 1) / shares), k, root_sum,
+                   {xs.data(), ys.data(), zs.data()}, ball_scan(simd), sums, answered);
   });
 }
 
 void ViewGrid::answer_queries(std::uint32_t first, std::uint32_t last, std::size_t k, const RootSum& root_sum,
-                              const std::vector<double>& xs, const std::vector<double>& ys,
-                              const std::vector<double>& zs, std::vector<double>& sums,
+                              const ScanPoints& coords, BallScan scan, std::vector<double>& sums,
                               std::vector<char>& answered) const {
   const std::size_t n = pts_.size(), m = k + 1;
   // Squared distances found in the ball, split at a radius the k-th distance
   // very likely exceeds: the inner ones are (almost always) all among the k + 1
   // nearest, so only the few in the ring between need selecting.
-  std::vector<double> ball(n), inner(n), ring(n);  // a window holds at most n points
+  std::vector<double> inner(n + kScanPadding), ring(n + kScanPadding);  // a window holds at most n points
+  std::vector<ScanRun> rows(static_cast<std::size_t>(h_));
   double chosen[kSmallRing];
   double previous = 0;  // the k-th distance of the previous query (0: none)
   const double wmax = double(w_) - 0.5, hmax = double(h_) - 0.5;
   for (std::uint32_t jq = first; jq < last; ++jq) {
-    const double qx = xs[jq], qy = ys[jq], qz = zs[jq];
+    const double qx = coords.x[jq], qy = coords.y[jq], qz = coords.z[jq];
     const double u = fx_ * qx / qz - u0_, v = f_ * qy / qz - v0_;
     // Image-plane radius (rows) of the ball of radius d: gain d / (qz - d); the
     // small margin covers the rounding of u, v and of the bound itself.
@@ -171,36 +172,25 @@ void ViewGrid::answer_queries(std::uint32_t first, std::uint32_t last, std::size
     for (int attempt = 0; attempt < 32; ++attempt) {
       if (!(d < qz - kMinDepth / 2)) break;  // the ball reaches the camera: the k-d tree answers
       const double radius = gain * d / (qz - d) + 1e-9;
-      const double d2_max = d * d;
-      std::size_t n_ball = 0, n_inner = 0, n_ring = 0;
       // Cells are clamped, so truncating (instead of flooring) values that
       // are first clamped to [0, size) gives the same range of cells.
       const double r2 = radius * radius;
       const int y_lo = int(std::clamp(v - radius, 0.0, hmax)), y_hi = int(std::clamp(v + radius, 0.0, hmax));
+      std::size_t n_rows = 0;
       for (int y = y_lo; y <= y_hi; ++y) {
         // The disc's half-width (columns) over this row of cells [y, y + 1).
         const double gap = std::max({0.0, double(y) - v, v - double(y + 1)});
         const double half = kColumnsPerRow * std::sqrt(std::max(0.0, r2 - gap * gap));
         const int x_lo = int(std::clamp(u - half, 0.0, wmax)), x_hi = int(std::clamp(u + half, 0.0, wmax));
         const std::size_t row = std::size_t(y) * std::size_t(w_);
-        const std::uint32_t e = start_[row + std::size_t(x_hi) + 1];
-        const std::uint32_t b = start_[row + std::size_t(x_lo)];
-        for (std::uint32_t j = b; j < e; ++j) {
-          const double dx = xs[j] - qx, dy = ys[j] - qy, dz = zs[j] - qz;
-          const double d2 = dx * dx + dy * dy + dz * dz;
-          ball[n_ball] = d2;  // kept by counting it: no branch
-          n_ball += d2 <= d2_max;
-        }
+        rows[n_rows++] = {start_[row + std::size_t(x_lo)], start_[row + std::size_t(x_hi) + 1]};
       }
-      if (n_ball < m) {  // the ball was too small: grow it as the area it covers
-        d *= std::max(1.1, 1.05 * std::sqrt(double(m) / double(std::max<std::size_t>(n_ball, 1))));
+      const double d2_max = d * d;
+      const ScanSplit split = scan(coords, rows.data(), n_rows, {qx, qy, qz}, inner2, d2_max, inner.data(), ring.data());
+      const std::size_t n_inner = split.inner, n_ring = split.ring;
+      if (n_inner + n_ring < m) {  // the ball was too small: grow it as the area it covers
+        d *= std::max(1.1, 1.05 * std::sqrt(double(m) / double(std::max<std::size_t>(n_inner + n_ring, 1))));
         continue;
-      }
-      for (std::size_t j = 0; j < n_ball; ++j) {
-        const double x = ball[j];
-        inner[n_inner] = x, ring[n_ring] = x;  // kept by counting it
-        n_inner += x <= inner2;
-        n_ring += x > inner2;
       }
       const auto at = [](std::vector<double>& a, std::size_t i) { return a.begin() + std::ptrdiff_t(i); };
       double kth2;

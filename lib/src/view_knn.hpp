@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "ball_scan.hpp"
 #include "geograsp/cloud.hpp"
 
 namespace geograsp::detail {
@@ -39,9 +40,10 @@ class ViewGrid {
   /// could not bound the query (its ball reaches the camera, or cells crowded
   /// with coincident points). Visits the points cell by cell and starts each
   /// query from its neighbour's k-th distance: about 1.2 k candidates each.
-  /// threads > 1 splits the queries (objects of a few thousand points and more).
+  /// threads > 1 splits the queries (objects of a few thousand points and more);
+  /// simd = false keeps to the scalar distance scan (the same results).
   void neighbour_distance_sums(std::size_t k, const RootSum& sum, std::vector<double>& sums,
-                               std::vector<char>& answered, int threads = 1) const;
+                               std::vector<char>& answered, int threads = 1, bool simd = true) const;
 
  private:
   const std::vector<Vec3>& pts_;
@@ -50,8 +52,8 @@ class ViewGrid {
   std::vector<std::uint32_t> start_, order_;  // points of cell c: order_[start_[c] .. start_[c+1])
   void cell_of(const Vec3& p, double& u, double& v) const;
   void answer_queries(std::uint32_t first, std::uint32_t last, std::size_t k, const RootSum& sum,
-                      const std::vector<double>& xs, const std::vector<double>& ys, const std::vector<double>& zs,
-                      std::vector<double>& sums, std::vector<char>& answered) const;
+                      const ScanPoints& coords, BallScan scan, std::vector<double>& sums,
+                      std::vector<char>& answered) const;
 };
 
 }  // namespace geograsp::detail

@@ -1,0 +1,41 @@
+// The outlier filter's inner loop: squared distances from a query to the
+// points of a window (runs of the cell order), split at two radii. A scalar
+// version and, where the processor has it, an AVX2 one (four distances per
+// instruction); both do the same operations in the same order, so their
+// results are the same bit for bit (tested).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace geograsp::detail {
+
+/// Coordinates in cell order, each array readable kScanPadding entries past its end.
+struct ScanPoints {
+  const double *x, *y, *z;
+};
+/// Points [begin, end) of the cell order.
+struct ScanRun {
+  std::uint32_t begin, end;
+};
+struct ScanQuery {
+  double x, y, z;
+};
+struct ScanSplit {
+  std::size_t inner, ring;
+};
+constexpr std::size_t kScanPadding = 4;
+
+/// Squared distances d2 from q to the points of the runs: those with
+/// d2 <= inner2 into inner, those with inner2 < d2 <= outer2 into ring, in
+/// the order of the runs. Each output needs room for its count plus kScanPadding.
+using BallScan = ScanSplit (*)(const ScanPoints& p, const ScanRun* runs, std::size_t n_runs, const ScanQuery& q,
+                               double inner2, double outer2, double* inner, double* ring);
+
+ScanSplit ball_scan_scalar(const ScanPoints& p, const ScanRun* runs, std::size_t n_runs, const ScanQuery& q,
+                           double inner2, double outer2, double* inner, double* ring);
+/// The fastest version this processor runs (the AVX2 one where it can); the
+/// scalar one when `allow_simd` is false (tests compare the two).
+BallScan ball_scan(bool allow_simd = true);
+
+}  // namespace geograsp::detail
