@@ -7,11 +7,19 @@
 namespace geograsp {
 namespace {
 
-// Inliers of `plane` among points[set], counted or collected.
-std::size_t count_inliers(const std::vector<Vec3>& points, const std::vector<std::uint32_t>& set, const Plane& plane,
-                          float threshold) {
-  std::size_t n = 0;
-  for (std::uint32_t i : set) n += std::abs(plane.signed_distance(points[i])) <= threshold;
+// The points that score hypotheses, one array per axis: each hypothesis is
+// scored in one vectorized pass.
+struct Sample {
+  std::vector<float> x, y, z;
+  std::size_t size() const { return x.size(); }
+};
+
+// Inliers of `plane` in the sample: the arithmetic of Plane::signed_distance
+// (Eigen's dot of three adds x + (y + z)), so the counts are those of the points.
+std::size_t count_inliers(const Sample& s, const Plane& plane, float threshold) {
+  const float nx = plane.normal.x(), ny = plane.normal.y(), nz = plane.normal.z(), offset = plane.offset;
+  std::uint32_t n = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) n += std::abs((nx * s.x[i] + (ny * s.y[i] + nz * s.z[i])) + offset) <= threshold;
   return n;
 }
 
@@ -57,13 +65,18 @@ TableFit find_table(const std::vector<Vec3>& points, const std::vector<std::uint
 
   // Hypotheses are scored on an evenly strided subset: deterministic, and
   // spread over the image for organized clouds.
-  std::vector<std::uint32_t> sample;
+  Sample sample;
   const std::size_t m = std::min<std::size_t>(n, std::size_t(s.sample_points));
-  sample.reserve(m);
-  for (std::size_t i = 0; i < m; ++i) sample.push_back(candidates[(i * n) / m]);
+  for (std::size_t i = 0; i < m; ++i) {
+    const Vec3& p = points[candidates[(i * n) / m]];
+    sample.x.push_back(p.x()), sample.y.push_back(p.y()), sample.z.push_back(p.z());
+  }
 
   std::mt19937 rng(static_cast<std::uint32_t>(s.seed));  // the standard fixes mt19937's sequence
-  auto draw = [&]() { return sample[rng() % sample.size()]; };
+  auto draw = [&]() {
+    const std::size_t i = rng() % sample.size();
+    return Vec3(sample.x[i], sample.y[i], sample.z[i]);
+  };
 
   Plane best;
   std::size_t best_count = 0;
@@ -72,9 +85,9 @@ TableFit find_table(const std::vector<Vec3>& points, const std::vector<std::uint
   std::size_t attempts = 0;
   while (fit.iterations < std::size_t(s.max_iterations) && double(fit.iterations) < needed &&
          attempts++ < max_attempts) {
-    const Vec3& a = points[draw()];
-    const Vec3& b = points[draw()];
-    const Vec3& c = points[draw()];
+    const Vec3 a = draw();
+    const Vec3 b = draw();
+    const Vec3 c = draw();
     const Vec3 normal = (b - a).cross(c - a);
     const float len = normal.norm();
     if (!(len > 1e-12f) || !std::isfinite(len)) continue;  // repeated or collinear sample
@@ -82,7 +95,7 @@ TableFit find_table(const std::vector<Vec3>& points, const std::vector<std::uint
     Plane h;
     h.normal = normal / len;
     h.offset = -h.normal.dot(a);
-    const std::size_t count = count_inliers(points, sample, h, threshold);
+    const std::size_t count = count_inliers(sample, h, threshold);
     if (count > best_count) {  // strict: ties keep the first hypothesis found
       best_count = count;
       best = h;
