@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-#include <tuple>
 
 #include "parallel.hpp"
 #include "spatial_grid.hpp"
@@ -44,17 +43,27 @@ std::vector<std::vector<std::uint32_t>> euclidean_clusters(const std::vector<Vec
   const float cell = tol / std::sqrt(3.0f) * 0.999f;
   const detail::SpatialGrid grid(points, candidates, cell);
 
-  // Neighbour offsets within reach (two cells per axis), one of each +/- pair.
-  std::vector<detail::SpatialGrid::Coords> offsets;
-  for (int dx = -2; dx <= 2; ++dx)
-    for (int dy = -2; dy <= 2; ++dy)
-      for (int dz = -2; dz <= 2; ++dz) {
-        if (std::make_tuple(dx, dy, dz) <= std::make_tuple(0, 0, 0)) continue;
-        const float gx = float(std::max(std::abs(dx) - 1, 0)), gy = float(std::max(std::abs(dy) - 1, 0)),
-                    gz = float(std::max(std::abs(dz) - 1, 0));
-        if ((gx * gx + gy * gy + gz * gz) * cell * cell >= tol2) continue;  // cells too far apart
-        offsets.push_back({dx, dy, dz});
+  // Neighbour columns within reach (two cells per axis), one of each +/- pair,
+  // each with the reach in z: the cells whose gap to a cell is below the tolerance.
+  struct ColumnOffset {
+    int dx, dy, dz_min, dz_max;
+  };
+  std::vector<ColumnOffset> offsets;
+  for (int dx = 0; dx <= 2; ++dx)
+    for (int dy = dx == 0 ? 0 : -2; dy <= 2; ++dy) {
+      const float gx = float(std::max(dx - 1, 0)), gy = float(std::max(std::abs(dy) - 1, 0));
+      int reach = -1;  // the largest |dz| within reach
+      for (int dz = 0; dz <= 2; ++dz) {
+        const float gz = float(std::max(dz - 1, 0));
+        if ((gx * gx + gy * gy + gz * gz) * cell * cell < tol2) reach = dz;
       }
+      if (reach < 0) continue;
+      // The cell's own column: only the cells above it (the pair's other half is the cell below's).
+      if (dx == 0 && dy == 0)
+        offsets.push_back({0, 0, 1, reach});
+      else
+        offsets.push_back({dx, dy, -reach, reach});
+    }
 
   // Bounds of each cell's points: cells whose points are too far apart are
   // skipped without comparing pairs (coincident points cost nothing).
@@ -76,18 +85,23 @@ std::vector<std::vector<std::uint32_t>> euclidean_clusters(const std::vector<Vec
   const auto join = [&](std::size_t first, std::size_t last, DisjointSets& sets) {
     for (std::size_t a = first; a < last; ++a) {
       const auto& ca = grid.cell_coords(a);
-      for (const auto& o : offsets) {
-        const std::int64_t b = grid.find({ca[0] + o[0], ca[1] + o[1], ca[2] + o[2]});
-        if (b < 0 || sets.find(std::uint32_t(a)) == sets.find(std::uint32_t(b))) continue;
-        if (box_gap2(a, std::size_t(b)) >= tol2) continue;
-        bool joined = false;
-        for (std::uint32_t i = grid.begin(a); i < grid.end(a) && !joined; ++i)
-          for (std::uint32_t j = grid.begin(b); j < grid.end(b); ++j)
-            if ((grid.point(i) - grid.point(j)).squaredNorm() < tol2) {
-              joined = true;
-              break;
-            }
-        if (joined) sets.unite(std::uint32_t(a), std::uint32_t(b));
+      for (const ColumnOffset& o : offsets) {
+        const auto [first, last] = grid.column(ca[0] + o.dx, ca[1] + o.dy);
+        for (std::uint32_t k = first; k < last; ++k) {  // the column's cells, in ascending z
+          const std::uint32_t b = grid.column_cell(k);
+          const std::int64_t dz = std::int64_t(grid.cell_coords(b)[2]) - ca[2];
+          if (dz < o.dz_min) continue;
+          if (dz > o.dz_max) break;
+          if (sets.find(std::uint32_t(a)) == sets.find(b) || box_gap2(a, b) >= tol2) continue;
+          bool joined = false;
+          for (std::uint32_t i = grid.begin(a); i < grid.end(a) && !joined; ++i)
+            for (std::uint32_t j = grid.begin(b); j < grid.end(b); ++j)
+              if ((grid.point(i) - grid.point(j)).squaredNorm() < tol2) {
+                joined = true;
+                break;
+              }
+          if (joined) sets.unite(std::uint32_t(a), b);
+        }
       }
     }
   };

@@ -1,7 +1,8 @@
-// A uniform grid over a subset of points, hashed by cell: the search structure
-// of the clustering stage. Cells are numbered in the order of their first
-// member and hold their points in member order, so every query gives the same
-// answer on every run.
+// A uniform grid over a subset of points: the search structure of the
+// clustering stage. Cells are numbered in the order of their first member and
+// hold their points in member order, so every query gives the same answer on
+// every run; neighbours are found by column (x, y), one hash lookup for the
+// cells at every z, sorted.
 #pragma once
 
 #include <array>
@@ -27,24 +28,25 @@ class SpatialGrid {
   std::uint32_t end(std::size_t c) const { return start_[c + 1]; }
   std::uint32_t member(std::uint32_t slot) const { return members_[slot]; }
   const Vec3& point(std::uint32_t slot) const { return points_[slot]; }
-  /// Cell holding integer coordinates c, or -1.
-  std::int64_t find(const Coords& c) const;
+  /// The cells of column (x, y), every z, in ascending z: column_cell(k) for
+  /// k in the returned [first, last) (empty when no cell is there).
+  std::pair<std::uint32_t, std::uint32_t> column(std::int32_t x, std::int32_t y) const;
+  std::uint32_t column_cell(std::uint32_t k) const { return by_column_[k]; }
 
  private:
   float inv_cell_;
-  struct Slot {
-    std::uint64_t key;
-    std::int32_t cell;  // -1: empty
-  };
   std::vector<Coords> coords_;          // one per occupied cell
   std::vector<std::uint32_t> start_;    // cell c holds slots [start_[c], start_[c+1])
   std::vector<std::uint32_t> members_;  // member of each slot
   std::vector<Vec3> points_;            // coordinates of each slot
-  std::vector<Slot> table_;             // open-addressing hash of packed coordinates -> cell
-  std::uint64_t mask_ = 0;
-  int shift_ = 60;  // 64 - log2(table size)
+  std::vector<std::uint32_t> by_column_;  // the cells sorted by (x, y, z)
+  struct Column {
+    std::uint64_t key = ~0ull;  // packed (x, y); ~0: empty slot
+    std::uint32_t first = 0, last = 0;
+  };
+  std::vector<Column> columns_;  // open-addressing hash of packed (x, y) -> run of by_column_
+  int shift_ = 60;               // 64 - log2(columns_.size())
 
-  std::size_t slot_of(std::uint64_t key) const;
   Coords coords_of(const Vec3& p) const;
 };
 
