@@ -14,15 +14,14 @@ struct Sample {
   std::size_t size() const { return x.size(); }
 };
 
-// Inliers of `plane` in the sample: the arithmetic of Plane::signed_distance
-// (Eigen's dot of three adds x + (y + z)), so the counts are those of the points.
+// Inliers of `plane` in the sample, counted.
 std::size_t count_inliers(const Sample& s, const Plane& plane, float threshold) {
-  const float nx = plane.normal.x(), ny = plane.normal.y(), nz = plane.normal.z(), offset = plane.offset;
   std::uint32_t n = 0;
-  for (std::size_t i = 0; i < s.size(); ++i) n += std::abs((nx * s.x[i] + (ny * s.y[i] + nz * s.z[i])) + offset) <= threshold;
+  for (std::size_t i = 0; i < s.size(); ++i) n += std::abs(plane.signed_distance(s.x[i], s.y[i], s.z[i])) <= threshold;
   return n;
 }
 
+// Inliers of `plane` among points[set], collected.
 std::vector<std::uint32_t> inliers_of(const std::vector<Vec3>& points, const std::vector<std::uint32_t>& set,
                                       const Plane& plane, float threshold) {
   std::vector<std::uint32_t> in;

@@ -12,7 +12,11 @@ namespace geograsp {
 struct Plane {
   Vec3 normal = Vec3::UnitZ();
   float offset = 0.0f;
-  float signed_distance(const Vec3& p) const { return normal.dot(p) + offset; }
+  /// normal . (x, y, z) + offset, added in one fixed order (Eigen's for a dot of three).
+  float signed_distance(float x, float y, float z) const {
+    return (normal.x() * x + (normal.y() * y + normal.z() * z)) + offset;
+  }
+  float signed_distance(const Vec3& p) const { return signed_distance(p.x(), p.y(), p.z()); }
 };
 
 /// Mean and covariance of a set of points, accumulated in double precision.
