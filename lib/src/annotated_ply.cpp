@@ -58,7 +58,7 @@ void put(std::string& out, const void* p, std::size_t n) { out.append(static_cas
 }  // namespace
 
 std::string annotated_ply(const LoadedCloud& input, const SceneResult& result, const Settings& settings) {
-  const std::vector<Vec3> pts = detail::camera_points(input.cloud, result);
+  const std::vector<Vec3> pts = points_in_camera(input.cloud.points, result.frame);
   const std::vector<std::int64_t> colour = detail::point_colours(pts, result, settings);
   Mesh mesh;
   for (std::size_t i = 0; i < pts.size(); ++i)

@@ -4,6 +4,15 @@
 
 namespace geograsp {
 
+std::vector<Vec3> points_in_camera(const std::vector<Vec3>& points, const CameraFrame& frame) {
+  std::vector<Vec3> out(points);
+  if (!frame.T_camera_cloud.isApprox(Eigen::Isometry3d::Identity())) {
+    const Eigen::Isometry3f T = frame.T_camera_cloud.cast<float>();
+    for (Vec3& p : out) p = T * p;
+  }
+  return out;
+}
+
 Eigen::Isometry3d to_isometry(const Mat4& m) {
   Eigen::Matrix4d M;
   for (int r = 0; r < 4; ++r)

@@ -155,11 +155,7 @@ SceneResult compute_grasps(const Cloud& cloud, const CameraFrame& frame, const S
 
   // Into the camera frame.
   auto t = Clock::now();
-  std::vector<Vec3> pts(cloud.points);
-  if (!frame.T_camera_cloud.isApprox(Eigen::Isometry3d::Identity())) {
-    const Eigen::Isometry3f T = frame.T_camera_cloud.cast<float>();
-    for (Vec3& p : pts) p = T * p;
-  }
+  const std::vector<Vec3> pts = points_in_camera(cloud.points, frame);
   for (const Vec3& p : pts) out.finite_points += is_finite(p);
   out.times.frame_ms = ms_since(t);
 

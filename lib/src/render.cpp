@@ -28,13 +28,6 @@ bool View::project(const Eigen::Vector3d& p_camera, Eigen::Vector2d& uv) const {
   return uv.allFinite();
 }
 
-std::vector<Vec3> detail::camera_points(const Cloud& cloud, const SceneResult& result) {
-  std::vector<Vec3> pts(cloud.points);
-  const Eigen::Isometry3f T = result.frame.T_camera_cloud.cast<float>();
-  for (Vec3& p : pts) p = T * p;
-  return pts;
-}
-
 std::vector<std::int64_t> detail::point_colours(const std::vector<Vec3>& pts, const SceneResult& result,
                                                 const Settings& settings) {
   std::vector<std::int64_t> colour(pts.size(), -1);
@@ -48,7 +41,6 @@ std::vector<std::int64_t> detail::point_colours(const std::vector<Vec3>& pts, co
 
 namespace {
 
-using detail::camera_points;
 using detail::point_colours;
 
 double quantile(std::vector<double> v, double q) {
@@ -159,7 +151,7 @@ std::string rank_text(const ObjectResult& o) {
 }  // namespace
 
 View fit_view(const Cloud& cloud, const SceneResult& result, const Settings& settings, int width_px, int height_px) {
-  const std::vector<Vec3> pts = camera_points(cloud, result);
+  const std::vector<Vec3> pts = points_in_camera(cloud.points, result.frame);
   return fit(pts, point_colours(pts, result, settings), result, settings, width_px, height_px);
 }
 
@@ -168,7 +160,7 @@ std::string render_png(const LoadedCloud& input, const SceneResult& result, cons
   if (width_px < 16 || height_px < 16 || width_px > 8192 || height_px > 8192)
     throw ConfigError("render: image size " + std::to_string(width_px) + "x" + std::to_string(height_px) +
                       " outside 16..8192 pixels");
-  const std::vector<Vec3> pts = camera_points(input.cloud, result);
+  const std::vector<Vec3> pts = points_in_camera(input.cloud.points, result.frame);
   const std::vector<std::int64_t> colour = point_colours(pts, result, settings);
   const View view = fit(pts, colour, result, settings, width_px, height_px);
   if (used) *used = view;

@@ -8,9 +8,6 @@
 
 namespace geograsp::detail {
 
-/// The cloud's points in the camera frame.
-std::vector<Vec3> camera_points(const Cloud& cloud, const SceneResult& result);
-
 /// Each point's colour, 0xRRGGBB: table grey, object k colours::object(k), other
 /// points inside the crop box light grey; -1 (left out) outside the box unless labelled.
 std::vector<std::int64_t> point_colours(const std::vector<Vec3>& points_camera, const SceneResult& result,

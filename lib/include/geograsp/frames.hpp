@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "geograsp/cloud.hpp"
 #include "geograsp/settings.hpp"
@@ -20,6 +21,9 @@ struct CameraFrame {
 
 /// Decides the frame from the settings and, for PCD files, the VIEWPOINT.
 CameraFrame camera_frame(const LoadedCloud& loaded, const InputSettings& settings);
+
+/// The points in the camera frame: T_camera_cloud applied (a plain copy when it is the identity).
+std::vector<Vec3> points_in_camera(const std::vector<Vec3>& points, const CameraFrame& frame);
 
 /// Row-major 4x4 <-> isometry.
 Eigen::Isometry3d to_isometry(const Mat4& m);
