@@ -86,8 +86,8 @@ std::vector<std::vector<std::uint32_t>> euclidean_clusters(const std::vector<Vec
     for (std::size_t a = first; a < last; ++a) {
       const auto& ca = grid.cell_coords(a);
       for (const ColumnOffset& o : offsets) {
-        const auto [first, last] = grid.column(ca[0] + o.dx, ca[1] + o.dy);
-        for (std::uint32_t k = first; k < last; ++k) {  // the column's cells, in ascending z
+        const auto [column_begin, column_end] = grid.column(ca[0] + o.dx, ca[1] + o.dy);
+        for (std::uint32_t k = column_begin; k < column_end; ++k) {  // the column's cells, in ascending z
           const std::uint32_t b = grid.column_cell(k);
           const std::int64_t dz = std::int64_t(grid.cell_coords(b)[2]) - ca[2];
           if (dz < o.dz_min) continue;

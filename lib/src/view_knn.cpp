@@ -82,9 +82,9 @@ bool ViewGrid::usable(const std::vector<Vec3>& points) {
   return !points.empty();
 }
 
-void ViewGrid::cell_of(const Vec3& p, double& u, double& v) const {
-  u = fx_ * double(p.x()) / double(p.z()) - u0_;
-  v = f_ * double(p.y()) / double(p.z()) - v0_;
+void ViewGrid::cell_of(double x, double y, double z, double& u, double& v) const {
+  u = fx_ * x / z - u0_;
+  v = f_ * y / z - v0_;
 }
 
 ViewGrid::ViewGrid(const std::vector<Vec3>& points) : pts_(points) {
@@ -101,7 +101,8 @@ ViewGrid::ViewGrid(const std::vector<Vec3>& points) : pts_(points) {
   const double max_cells = 4.0 * n + 1024.0;
   if ((a1 - a0) * f_ * kColumnsPerRow + 1 > 65536 || (b1 - b0) * f_ + 1 > 65536 ||
       ((a1 - a0) * f_ * kColumnsPerRow + 1) * ((b1 - b0) * f_ + 1) > max_cells)
-    f_ = std::min(f_, std::sqrt(max_cells / kColumnsPerRow / std::max(((a1 - a0) + 1e-9) * ((b1 - b0) + 1e-9), 1e-12)) * 0.5);
+    f_ = std::min(f_, std::sqrt(max_cells / kColumnsPerRow /
+                                std::max(((a1 - a0) + 1e-9) * ((b1 - b0) + 1e-9), 1e-12)) * 0.5);
   fx_ = kColumnsPerRow * f_;
   u0_ = fx_ * a0, v0_ = f_ * b0;
   w_ = std::max(1, int(std::floor((a1 - a0) * fx_)) + 1);
@@ -110,7 +111,7 @@ ViewGrid::ViewGrid(const std::vector<Vec3>& points) : pts_(points) {
   std::vector<std::uint32_t> cell(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
     double u, v;
-    cell_of(points[i], u, v);
+    cell_of(points[i].x(), points[i].y(), points[i].z(), u, v);
     const int cu = std::clamp(int(u), 0, w_ - 1), cv = std::clamp(int(v), 0, h_ - 1);
     cell[i] = std::uint32_t(cv * w_ + cu);
     ++start_[cell[i] + 1];
@@ -161,7 +162,8 @@ void ViewGrid::answer_queries(std::uint32_t first, std::uint32_t last, std::size
   const double wmax = double(w_) - 0.5, hmax = double(h_) - 0.5;
   for (std::uint32_t jq = first; jq < last; ++jq) {
     const double qx = coords.x[jq], qy = coords.y[jq], qz = coords.z[jq];
-    const double u = fx_ * qx / qz - u0_, v = f_ * qy / qz - v0_;
+    double u, v;
+    cell_of(qx, qy, qz, u, v);
     // Image-plane radius (rows) of the ball of radius d: gain d / (qz - d); the
     // small margin covers the rounding of u, v and of the bound itself.
     const double gain = f_ * std::sqrt(1.0 + (qx * qx + qy * qy) / (qz * qz)) * (1.0 + 1e-9);
@@ -186,7 +188,8 @@ void ViewGrid::answer_queries(std::uint32_t first, std::uint32_t last, std::size
         rows[n_rows++] = {start_[row + std::size_t(x_lo)], start_[row + std::size_t(x_hi) + 1]};
       }
       const double d2_max = d * d;
-      const ScanSplit split = scan(coords, rows.data(), n_rows, {qx, qy, qz}, inner2, d2_max, inner.data(), ring.data());
+      const ScanSplit split =
+          scan(coords, rows.data(), n_rows, {qx, qy, qz}, inner2, d2_max, inner.data(), ring.data());
       const std::size_t n_inner = split.inner, n_ring = split.ring;
       if (n_inner + n_ring < m) {  // the ball was too small: grow it as the area it covers
         d *= std::max(1.1, 1.05 * std::sqrt(double(m) / double(std::max<std::size_t>(n_inner + n_ring, 1))));

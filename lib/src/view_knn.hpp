@@ -50,7 +50,7 @@ class ViewGrid {
   double f_ = 1, fx_ = 1, u0_ = 0, v0_ = 0;  // rows, columns per unit of y/z, x/z
   int w_ = 1, h_ = 1;
   std::vector<std::uint32_t> start_, order_;  // points of cell c: order_[start_[c] .. start_[c+1])
-  void cell_of(const Vec3& p, double& u, double& v) const;
+  void cell_of(double x, double y, double z, double& u, double& v) const;  // image-plane position, in cells
   void answer_queries(std::uint32_t first, std::uint32_t last, std::size_t k, const RootSum& sum,
                       const ScanPoints& coords, BallScan scan, std::vector<double>& sums,
                       std::vector<char>& answered) const;
