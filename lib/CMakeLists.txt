@@ -1,6 +1,7 @@
 # The method as a library: one source file per stage, no printing, no exiting.
 add_library(geograsp
   src/io.cpp
+  src/output_file.cpp
   src/io_pcd.cpp
   src/lzf.cpp
   src/io_ply.cpp

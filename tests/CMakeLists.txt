@@ -19,6 +19,7 @@ add_executable(geograsp_tests
   test_synth.cpp
   test_fuzz_corpus.cpp
   test_render.cpp
+  test_output_paths.cpp
   fuzz/targets.cpp
 )
 target_link_libraries(geograsp_tests PRIVATE geograsp geograsp_render geograsp_synth Catch2::Catch2 liblzf::liblzf ${PCL_LIBRARIES}

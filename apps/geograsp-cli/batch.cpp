@@ -115,6 +115,7 @@ class Progress {
 // after the last complete line so that appending continues cleanly.
 std::vector<json> read_existing(const std::string& path) {
   std::vector<json> records;
+  if (!geograsp::is_regular_file(path)) return records;  // stdout, a device or a FIFO: nothing to read back
   std::ifstream in(path, std::ios::binary);
   if (!in) return records;
   std::string line;
@@ -183,11 +184,11 @@ void write_report(const std::string& path, const json& summary, std::vector<json
                   const std::map<std::size_t, std::string>& thumbnails) {
   std::stable_sort(records.begin(), records.end(),
                    [](const json& a, const json& b) { return a.value("index", 0) < b.value("index", 0); });
-  geograsp::write_file_atomically(path, report_html(summary, records, thumbnails));
+  geograsp::write_output(path, report_html(summary, records, thumbnails));
 }
 
 void finish_summary(const json& summary, const std::string& path, bool quiet) {
-  if (!path.empty()) geograsp::write_file_atomically(path, pretty(summary));
+  if (!path.empty()) geograsp::write_output(path, pretty(summary));
   if (!quiet) std::fprintf(stderr, "%s", summary_table(summary).c_str());
 }
 
@@ -223,6 +224,8 @@ int run_batch(const BatchOptions& opt) {
   if (opt.resume) {
     std::vector<json> existing;
     try {
+      if (!geograsp::is_regular_file(opt.output) && std::filesystem::exists(opt.output))
+        throw geograsp::InputError(opt.output, "--resume needs a regular file to read back and append to");
       existing = read_existing(opt.output);
     } catch (const geograsp::Error& e) {
       spdlog::error("{}", e.what());
@@ -246,9 +249,11 @@ int run_batch(const BatchOptions& opt) {
     spdlog::error("interrupted before the first cloud; {} is unchanged", opt.output);
     return kExitInterrupted;
   }
-  std::FILE* out = std::fopen(opt.output.c_str(), opt.resume ? "ab" : "wb");
-  if (!out) {
-    spdlog::error("{}: cannot open for writing: {}", opt.output, std::strerror(errno));
+  std::FILE* out = nullptr;
+  try {
+    out = geograsp::open_output_stream(opt.output, opt.resume);
+  } catch (const geograsp::Error& e) {
+    spdlog::error("{}", e.what());
     return kExitInput;
   }
   if (opt.resume && !done_paths.empty())
@@ -396,7 +401,7 @@ int run_merge(const MergeOptions& opt) {
       std::stable_sort(lines.begin(), lines.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
       std::string text;
       for (const auto& l : lines) text += l.second + "\n";
-      geograsp::write_file_atomically(opt.output, text);
+      geograsp::write_output(opt.output, text);
     }
     const json document = summary_document(summary, "config_id", config, records);
     finish_summary(document, opt.summary, opt.quiet);

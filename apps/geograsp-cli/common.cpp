@@ -72,10 +72,10 @@ CloudRun run_cloud(const std::string& path, const geograsp::Settings& settings, 
     if (!outputs.labels_pcd.empty()) geograsp::write_labelled_pcd(outputs.labels_pcd, loaded.cloud, result.labels);
     const geograsp::RenderSettings& pic = settings.render;
     if (!outputs.render_png.empty())
-      geograsp::write_file_atomically(outputs.render_png, geograsp::render_png(loaded, result, settings,
+      geograsp::write_output(outputs.render_png, geograsp::render_png(loaded, result, settings,
                                                                                int(pic.width_px), int(pic.height_px)));
     if (!outputs.annotated_ply.empty())
-      geograsp::write_file_atomically(outputs.annotated_ply, geograsp::annotated_ply(loaded, result, settings));
+      geograsp::write_output(outputs.annotated_ply, geograsp::annotated_ply(loaded, result, settings));
     if (outputs.thumbnail)
       run.thumbnail_png = geograsp::render_png(loaded, result, settings, int(pic.thumbnail_width_px),
                                                int(pic.thumbnail_width_px * 3 / 4), false);

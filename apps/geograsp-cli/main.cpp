@@ -140,7 +140,7 @@ int run_grasp(const GraspOptions& opt) {
     std::cout << text << std::flush;
   } else {
     try {
-      geograsp::write_file_atomically(opt.output, text);
+      geograsp::write_output(opt.output, text);
     } catch (const geograsp::Error& e) {
       spdlog::error("{}", e.what());
       return kExitInput;
@@ -202,7 +202,7 @@ int main(int argc, char** argv) {
   grasp->add_option("--arm", g.settings.arm, "Arm geometry: pa10-7c (default) or pa10-mhi; applied after -c, before --set");
   grasp->add_option("--set", g.settings.overrides, "Override one value: key=value (repeatable), e.g. grasp.top_k=3")
       ->allow_extra_args(false);
-  grasp->add_option("-o,--output", g.output, "Write the JSON here instead of stdout (written atomically)");
+  grasp->add_option("-o,--output", g.output, "Write the JSON here instead of stdout (- is stdout; regular files are replaced atomically)");
   grasp->add_option("--labels-out", g.labels_out,
                     "Write the input cloud with a label field (0 none, 1 table, 2+k object k); "
                     "with several clouds, use {name} for the file stem");

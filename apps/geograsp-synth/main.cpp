@@ -41,7 +41,7 @@ void write(const std::string& dir, const std::string& name, const Camera& cam, c
       meshes.empty()
           ? ""
           : fs::absolute(meshes).lexically_normal().lexically_relative(fs::absolute(dir).lexically_normal()).string();
-  geograsp::write_file_atomically(dir + "/" + name + ".truth.json",
+  geograsp::write_output(dir + "/" + name + ".truth.json",
                                   truth_json(cam, objects, table, sensor, rel).dump(1) + "\n");
 }
 

@@ -66,25 +66,6 @@ LoadedCloud read_cloud(const std::string& path, const ReadLimits& limits) {
   return parse_view(file.view(), path, limits);
 }
 
-void write_file_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path, std::string("cannot write: ") + std::strerror(errno));
-    out.write(text.data(), std::streamsize(text.size()));
-    out.flush();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw InputError(path, "write failed (disk full?)");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
-    std::remove(tmp.c_str());
-    throw InputError(path, "cannot rename the temporary file: " + why);
-  }
-}
-
 void write_labelled_pcd(const std::string& path, const Cloud& cloud, const std::vector<std::uint32_t>& labels) {
   if (labels.size() != cloud.size()) throw Error("write_labelled_pcd: one label per point is required");
   const std::size_t n = cloud.size();
@@ -113,7 +94,7 @@ void write_labelled_pcd(const std::string& path, const Cloud& cloud, const std::
   std::string text = header.str();
   text.append(reinterpret_cast<const char*>(sizes), 8);
   text.append(packed.data(), size);
-  write_file_atomically(path, text);
+  write_output(path, text);
 }
 
 }  // namespace geograsp

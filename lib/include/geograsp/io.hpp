@@ -4,7 +4,9 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdio>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "geograsp/cloud.hpp"
@@ -22,11 +24,26 @@ LoadedCloud read_cloud(const std::string& path, const ReadLimits& limits = {});
 LoadedCloud parse_cloud(const std::string& bytes, const std::string& name, const ReadLimits& limits = {});
 
 /// Writes `cloud` (its coordinates, colours if any) with one label per point as a
-/// binary_compressed PCD, keeping the image grid of organized clouds. The file
-/// is written to a temporary name and renamed, so it is never left half-written.
+/// binary_compressed PCD, keeping the image grid of organized clouds, through
+/// write_output().
 void write_labelled_pcd(const std::string& path, const Cloud& cloud, const std::vector<std::uint32_t>& labels);
 
-/// Writes `text` to `path` through a temporary file and a rename.
-void write_file_atomically(const std::string& path, const std::string& text);
+/// Writes `text` to `path` without harming what the path names. A regular file or
+/// a new path is replaced atomically (a temporary file beside it, fsync, rename;
+/// its permissions kept, and its owner when running as root), so it is never left
+/// half-written. A symlink is followed and its target written by the same rules.
+/// Character devices (`/dev/null`), FIFOs and Unix sockets are written in place;
+/// "-", /dev/stdout, /dev/stderr and /dev/fd/N through the process's descriptor.
+/// Directories and block devices are refused. Throws InputError naming the path.
+void write_output(const std::string& path, std::string_view text);
+
+/// Opens `path` for a stream that grows as results arrive (batch's JSON Lines):
+/// "-" and /dev/stdout are standard output; a symlink is followed, devices and
+/// FIFOs are opened in place; directories, block devices and sockets are refused.
+/// Regular files are truncated unless `append`. Throws InputError naming the path.
+std::FILE* open_output_stream(const std::string& path, bool append);
+
+/// True when `path` names a regular file (through symlinks), not "-" or a device.
+bool is_regular_file(const std::string& path);
 
 }  // namespace geograsp
