@@ -18,6 +18,7 @@ add_library(geograsp
   src/outliers.cpp
   src/object_axis.cpp
   src/grasping_areas.cpp
+  src/completion.cpp
   src/surface.cpp
   src/ranking.cpp
   src/profiles.cpp

@@ -20,6 +20,7 @@ add_executable(geograsp_tests
   test_fuzz_corpus.cpp
   test_render.cpp
   test_output_paths.cpp
+  test_truth.cpp
   fuzz/targets.cpp
 )
 target_link_libraries(geograsp_tests PRIVATE geograsp geograsp_render geograsp_synth Catch2::Catch2 liblzf::liblzf ${PCL_LIBRARIES}

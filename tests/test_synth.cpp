@@ -174,27 +174,30 @@ nlohmann::json verdict(const Vector3d& q1_world, const Vector3d& q2_world, doubl
 
 }  // namespace
 
-TEST_CASE("truth: the scorer's verdicts on constructed grasps", "[synth][truth]") {
+TEST_CASE("truth: the scorer's verdicts through a truth file and a camera pose", "[synth][truth]") {
   // Box: x in [-0.03, 0.03], y in [-0.04, 0.04], z in [0, 0.10]; centre of mass (0, 0, 0.05).
   const auto good = verdict({-0.03, 0, 0.05}, {0.03, 0, 0.05});
   CHECK(good["success"] == true);
   CHECK(good["contact_distance_m"][0].get<double>() < 1e-6);
   CHECK(good["true_extent_m"].get<double>() == Approx(0.06).margin(1e-6));
 
+  CHECK(good["min_mu"] == 0.1);
+  CHECK(good["touch_points"][0][0].is_number());
+
   const auto one_face = verdict({-0.01, -0.04, 0.05}, {0.01, -0.04, 0.05});  // both on the front face
-  CHECK(one_face["criteria"]["antipodal"] == false);
+  CHECK(one_face["criteria"]["centre_of_mass"] == false);
   CHECK(one_face["success"] == false);
 
   const auto too_wide = verdict({-0.03, 0, 0.05}, {0.03, 0, 0.05}, 0.05);
-  CHECK(too_wide["criteria"]["width"] == false);
-  CHECK(too_wide["criteria"]["antipodal"] == true);
+  CHECK(too_wide["criteria"]["fits"] == false);
+  CHECK(too_wide["criteria"]["force_closure"] == true);
 
-  const auto off_centre = verdict({-0.03, 0.035, 0.095}, {0.03, 0.035, 0.095});  // a top corner, 5.7 cm off
+  const auto off_centre = verdict({-0.03, 0.035, 0.08}, {0.03, 0.035, 0.08});  // near a top corner, 4.4 cm off
   CHECK(off_centre["criteria"]["centre_of_mass"] == false);
-  CHECK(off_centre["criteria"]["antipodal"] == true);
+  CHECK(off_centre["criteria"]["force_closure"] == true);
 
   const auto on_table = verdict({-0.03, 0, 0.002}, {0.03, 0, 0.002});
-  CHECK(on_table["criteria"]["off_table"] == false);
-  CHECK(on_table["criteria"]["antipodal"] == true);
+  CHECK(on_table["criteria"]["clear_of_table"] == false);
+  CHECK(on_table["criteria"]["force_closure"] == true);
   CHECK(on_table["success"] == false);
 }

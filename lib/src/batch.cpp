@@ -1,4 +1,5 @@
 #include "geograsp/batch.hpp"
+#include "geograsp/truth.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -253,17 +254,29 @@ json SummaryBuilder::Stats::to_json() const {
   return j;
 }
 
+// The paper's Table 1 groups: basic (boxes, cylinders, spheres) and complex; the
+// YCB meshes are not in Table 1 and form their own group.
+static std::string truth_group(const std::string& category) {
+  if (category == "box" || category == "cylinder" || category == "sphere") return "basic";
+  if (category == "mesh") return "ycb";
+  return category;
+}
+
 void SummaryBuilder::add(const json& record) {
   const std::string name = record.value("name", std::string("-"));
   overall_.add(record);
   by_name_[name].add(record);
   if (record.contains("truth") && record["truth"].contains("objects"))
     for (const json& t : record["truth"]["objects"]) {
-      for (const std::string& key : {std::string("(all)"), t.value("category", std::string("-"))}) {
+      const std::string category = t.value("category", std::string("-"));
+      for (const std::string& key : {std::string("(all)"), category, "group:" + truth_group(category)}) {
         TruthStats& ts = truth_[key];
         ++ts.objects;
         ts.recalled += t.value("recalled", false);
         ts.succeeded += t.value("success", false);
+        const json h = t.value("holds_at_mu", json());
+        for (std::size_t k = 0; k < kMuGrid.size(); ++k)
+          ts.holds_at[k] += h.is_number() && h.get<double>() <= kMuGrid[k] + 1e-9;
       }
     }
 }
@@ -274,15 +287,25 @@ json SummaryBuilder::summary() const {
   json out = {{"overall", overall_.to_json()}, {"by_name", names}};
   if (truth_.empty()) return out;
   auto block = [](const TruthStats& t) {
+    json curve = json::array();
+    for (std::size_t k = 0; k < kMuGrid.size(); ++k)
+      curve.push_back({{"mu", kMuGrid[k]}, {"success_rate", json_number(double(t.holds_at[k]) / double(t.objects))}});
     return json{{"objects", t.objects},
                 {"success_rate", json_number(double(t.succeeded) / double(t.objects))},
-                {"segmentation_recall", json_number(double(t.recalled) / double(t.objects))}};
+                {"segmentation_recall", json_number(double(t.recalled) / double(t.objects))},
+                {"success_vs_mu", curve}};
   };
-  json by_category = json::object();
-  for (const auto& [cat, t] : truth_)
-    if (cat != "(all)") by_category[cat] = block(t);
+  json by_category = json::object(), by_group = json::object();
+  for (const auto& [cat, t] : truth_) {
+    if (cat == "(all)") continue;
+    if (cat.rfind("group:", 0) == 0)
+      by_group[cat.substr(6)] = block(t);
+    else
+      by_category[cat] = block(t);
+  }
   out["truth"] = block(truth_.at("(all)"));
   out["truth"]["by_category"] = by_category;
+  out["truth"]["by_group"] = by_group;
   return out;
 }
 

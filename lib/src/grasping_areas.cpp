@@ -66,6 +66,11 @@ InitialPoints initial_points(const std::vector<Vec3>& points, const std::vector<
     ip.rule = GraspRule::top_view_other;
     ip.direction = Vec3::UnitX();
   }
+  take_extremes(points, cut, ip);
+  return ip;
+}
+
+void take_extremes(const std::vector<Vec3>& points, const std::vector<std::uint32_t>& cut, InitialPoints& ip) {
   float lo = points[cut[0]].dot(ip.direction), hi = lo;
   ip.first = ip.second = cut[0];
   for (std::uint32_t i : cut) {
@@ -73,7 +78,6 @@ InitialPoints initial_points(const std::vector<Vec3>& points, const std::vector<
     if (t < lo) lo = t, ip.first = i;  // strict: the first extreme found wins
     if (t > hi) hi = t, ip.second = i;
   }
-  return ip;
 }
 
 float area_radius(float object_width_m, float fingertip_width_m, float radius_factor, float shrink) {

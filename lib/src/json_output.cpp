@@ -117,6 +117,10 @@ json object_json(const ObjectResult& o, const Settings& s) {
             {"pairs_evaluated", o.pairs_evaluated},
             {"pairs_too_wide", o.pairs_too_wide},
             {"grasps", grasps}};
+  if (o.completion)
+    j["completion"] = {{"mirrored", o.completion->mirrored},
+                       {"offset_m", num(o.completion->offset_m)},
+                       {"violations", num(o.completion->violations)}};
   if (timings) j["time_ms"] = num(o.time_ms);
   return j;
 }

@@ -70,7 +70,7 @@ const char* to_string(ObjectStatus s) {
 }
 
 ObjectResult grasp_object(const std::vector<Vec3>& raw, const Vec3& table_normal, const GraspSettings& s,
-                          int threads) {
+                          int threads, const SceneView& scene) {
   const auto t0 = Clock::now();
   ObjectResult o;
   auto finish = [&](ObjectStatus status, std::string message) {
@@ -90,7 +90,25 @@ ObjectResult grasp_object(const std::vector<Vec3>& raw, const Vec3& table_normal
                                                     " points after outlier removal, fewer than " +
                                                     std::to_string(s.min_object_points));
   o.axis = object_axis(pts, table_normal);
-  o.distance_to_camera_m = double(o.axis.centroid.norm());
+  o.distance_to_camera_m = double(o.axis.centroid.norm());  // of the points as seen
+  // Ours (grasp.method = completed): the hidden side mirrored from the visible one.
+  const bool completed = s.method == "completed";
+  if (completed && scene.view) {
+    const SymmetrySettings mirror{s.mirror_max_angle_rad, s.mirror_angle_step_rad, s.mirror_max_offset_m,
+                                  s.mirror_tolerance_m, s.mirror_max_violations};
+    Completion c = complete_by_symmetry(pts, table_normal, *scene.view, mirror);
+    o.completion = {c.mirrored, c.offset_m, c.violations};
+    pts = std::move(c.points);
+    if (c.mirrored) o.axis = object_axis(pts, table_normal);
+    // The object stands on the table: its centre is half way up (the view sees
+    // its top, not its bottom).
+    if (scene.table) {
+      float top = 0;
+      for (const Vec3& p : pts) top = std::max(top, scene.table->signed_distance(p));
+      const Vec3& n = scene.table->normal;
+      o.axis.centroid -= (scene.table->signed_distance(o.axis.centroid) - 0.5f * top) * n;
+    }
+  }
   if (o.axis.degenerate) return finish(ObjectStatus::degenerate, "all points coincide");
   const Plane gamma = cutting_plane(o.axis.centroid, o.axis.axis);
   const std::vector<std::uint32_t> cut = cutting_cloud(pts, gamma, float(s.cutting_plane_distance_m));
@@ -101,6 +119,14 @@ ObjectResult grasp_object(const std::vector<Vec3>& raw, const Vec3& table_normal
 
   // 5. The geometric rules give the initial points p1, p2.
   o.initial = initial_points(pts, cut, o.axis.axis, table_normal, float(s.top_view_cos));
+  if (completed && o.initial.rule == GraspRule::lying_along_x) {
+    // Across the lying object parallel to the table, not along the tilted optical axis.
+    const Vec3 across = table_normal.cross(o.axis.axis);
+    if (across.norm() > 1e-3f) {
+      o.initial.direction = across.normalized();
+      take_extremes(pts, cut, o.initial);
+    }
+  }
   o.has_initial = true;
   const Vec3 p1 = pts[o.initial.first], p2 = pts[o.initial.second];
   o.initial_points = {p1, p2};
@@ -120,7 +146,13 @@ ObjectResult grasp_object(const std::vector<Vec3>& raw, const Vec3& table_normal
   RankingOptions options;
   options.w1 = s.w1, options.w2 = s.w2, options.max_amplitude_m = s.max_amplitude_m;
   options.top_k = std::size_t(s.top_k);
-  options.original_filters = s.original_filters;
+  options.original_filters = s.original_filters || s.method == "original";
+  if (completed) {
+    options.closure_max_angle_rad = std::atan(s.closure_mu);
+    options.centre_max_distance_m = s.centre_max_distance_m;
+    options.table = scene.table;
+    options.min_contact_height_m = s.min_contact_height_m;
+  }
   options.centroid = o.axis.centroid, options.p1 = p1, options.p2 = p2;
   const Ranking ranking = rank_pairs(q1, q2, gamma, options);
   o.pairs_evaluated = ranking.evaluated;
@@ -140,8 +172,9 @@ ObjectResult grasp_object(const std::vector<Vec3>& raw, const Vec3& table_normal
   PairScore score = score_pair(c1, c2, gamma, AreaScale::of(q1, gamma), AreaScale::of(q2, gamma), s.w1, s.w2);
   o.grasps.push_back(make_grasp(c1, c2, score, true));
   return finish(ObjectStatus::no_valid_pair,
-                std::string(ranking.filtered > 0 ? "every pair failed the original implementation's filters"
-                                                 : "no pair had a normal at both contacts") +
+                std::string(ranking.filtered == 0 ? "no pair had a normal at both contacts"
+                            : completed       ? "no pair was in force closure near the centroid above the table"
+                                              : "every pair failed the original implementation's filters") +
                     "; the grasp is the initial points p1, p2");
 }
 
@@ -203,6 +236,13 @@ SceneResult compute_grasps(const Cloud& cloud, const CameraFrame& frame, const S
 
   // 4-9. Each object (in parallel: objects are independent).
   t = Clock::now();
+  SceneView scene;
+  ViewDepth view;
+  if (s.grasp.method == "completed") {
+    view = ViewDepth(pts, float(s.grasp.view_cell_rad));
+    scene.view = &view;
+    if (out.table.found) scene.table = out.table.plane;
+  }
   out.objects.resize(clusters.size());
   // Threads to spare beyond one per object go into each object's outlier filter.
   const int threads = detail::thread_count(int(s.compute.threads));
@@ -211,7 +251,7 @@ SceneResult compute_grasps(const Cloud& cloud, const CameraFrame& frame, const S
     std::vector<Vec3> object;
     object.reserve(clusters[k].size());
     for (std::uint32_t i : clusters[k]) object.push_back(pts[i]);
-    out.objects[k] = grasp_object(object, out.table_normal, s.grasp, per_object);
+    out.objects[k] = grasp_object(object, out.table_normal, s.grasp, per_object, scene);
   });
   for (std::size_t k = 0; k < clusters.size(); ++k) {
     ObjectResult& o = out.objects[k];

@@ -42,6 +42,24 @@ double scale01(double v, double lo, double hi) {
   if (!(hi > lo)) return 0.0;
   return std::clamp((v - lo) / (hi - lo), 0.0, 1.0);
 }
+// grasp.method = completed: force closure on the estimated normals (unoriented,
+// as the paper's |cos|), the line near the centroid, the contacts above the table.
+bool holds(const Candidate& a, const Candidate& b, const RankingOptions& o) {
+  const Vec3 u = (b.point - a.point).normalized();
+  if (o.closure_max_angle_rad > 0) {
+    const float c = float(std::cos(o.closure_max_angle_rad));
+    if (std::abs(u.dot(a.surface.normal)) < c || std::abs(u.dot(b.surface.normal)) < c) return false;
+  }
+  if (o.centre_max_distance_m > 0) {
+    const Vec3 r = o.centroid - a.point;
+    if ((r - r.dot(u) * u).norm() > o.centre_max_distance_m) return false;
+  }
+  if (o.table && (o.table->signed_distance(a.point) < o.min_contact_height_m ||
+                  o.table->signed_distance(b.point) < o.min_contact_height_m))
+    return false;
+  return true;
+}
+
 }  // namespace
 
 double AreaScale::dist(double d) const {
@@ -68,6 +86,7 @@ Ranking rank_pairs(const std::vector<Candidate>& q1, const std::vector<Candidate
   double narrowest = std::numeric_limits<double>::infinity();
   const float initial_width = (o.p2 - o.p1).norm();
   const float min_centroid1 = (o.p1 - o.centroid).norm(), min_centroid2 = (o.p2 - o.centroid).norm();
+  const bool checks = o.closure_max_angle_rad > 0 || o.centre_max_distance_m > 0 || o.table.has_value();
   for (std::uint32_t i = 0; i < q1.size(); ++i) {
     const Vec3& a = q1[i].point;
     if (o.original_filters && ((a - o.centroid).norm() < min_centroid1 || (a - o.p2).norm() < initial_width)) {
@@ -88,6 +107,10 @@ Ranking rank_pairs(const std::vector<Candidate>& q1, const std::vector<Candidate
       }
       if (o.original_filters && ((b - o.centroid).norm() < 0.98f * min_centroid2 || width < 0.98 * initial_width ||
                                  (b - o.p1).norm() < 0.98f * initial_width)) {
+        ++r.filtered;
+        continue;
+      }
+      if (checks && !holds(q1[i], q2[j], o)) {
         ++r.filtered;
         continue;
       }

@@ -1,7 +1,10 @@
-// Ground-truth scoring. The criteria (README, "Bundled object set"):
-// antipodal within the friction cone, the hand opens around the object along
-// the contact line, the line passes near the centre of mass, no contact on the
-// face resting on the table. "success" = all four.
+// Ground-truth scoring by closing the hand on the true shape (README, "Bundled
+// object set"), the way graspnetAPI and Dex-Net evaluate grasps: the fingertips
+// close along the grasp's contact line until they touch the true surface; the
+// touch points and the true normals there decide. Success: both fingers touch
+// before they meet, the object fits the opening, force closure at truth.mu
+// (Nguyen 1988: the line between the touch points within both friction cones),
+// fingertips and palm clear of the table, and the line near the centre of mass.
 #include "geograsp/truth.hpp"
 
 #include <algorithm>
@@ -44,17 +47,8 @@ Vector3d vec3(const json& v, const std::string& where) {
   return {v[0].get<double>(), v[1].get<double>(), v[2].get<double>()};
 }
 
-struct TrueObject {
-  std::uint32_t label = 0;
-  std::string name, category;
-  Isometry3d T_camera_object = Isometry3d::Identity();
-  Vector3d com = Vector3d::Zero();
-  std::vector<synth::Shape> parts;  // T_world_shape = T_object_part
-};
-
 struct Truth {
-  Vector3d table_normal = Vector3d(0, -1, 0);
-  double table_offset = 0;
+  TruePlane table;
   std::vector<TrueObject> objects;
 };
 
@@ -67,8 +61,8 @@ Truth read_truth(const std::string& path) {
   Truth t;
   try {
     const json& plane = doc.at("table").at("plane");
-    t.table_normal = Vector3d(plane.at(0).get<double>(), plane.at(1).get<double>(), plane.at(2).get<double>());
-    t.table_offset = plane.at(3).get<double>();
+    t.table.normal = Vector3d(plane.at(0).get<double>(), plane.at(1).get<double>(), plane.at(2).get<double>());
+    t.table.offset = plane.at(3).get<double>();
     std::map<std::string, std::shared_ptr<const synth::Mesh>> meshes;
     for (const json& o : doc.at("objects")) {
       TrueObject obj;
@@ -112,17 +106,90 @@ Truth read_truth(const std::string& path) {
   return t;
 }
 
-// Distance of a camera-frame point to the true surface, and the outward normal there.
-double surface(const TrueObject& o, const Vector3d& p_camera, Vector3d& normal) {
+// Distance of a camera-frame point to the true surface (negative inside a
+// primitive part), and the outward normal of the nearest surface (camera frame).
+double object_distance(const TrueObject& o, const Vector3d& p_camera, Vector3d* normal) {
   const Vector3d p = o.T_camera_object.inverse() * p_camera;
   double best = std::numeric_limits<double>::infinity();
   for (const synth::Shape& s : o.parts) {
     Vector3d n;
-    const double d = std::abs(synth::surface_distance(s, s.T_world_shape.inverse() * p, &n));
-    if (d < best) best = d, normal = o.T_camera_object.linear() * s.T_world_shape.linear() * n;
+    const double d = synth::surface_distance(s, s.T_world_shape.inverse() * p, &n);
+    if (d < best) {
+      best = d;
+      if (normal) *normal = o.T_camera_object.linear() * s.T_world_shape.linear() * n;
+    }
   }
   return best;
 }
+
+// Points of a fingertip relative to its centre: the centre of a sphere, or a
+// 5 x 5 grid on a square pad facing the line.
+std::vector<Vector3d> tip_samples(const ClosingHand& hand, const Vector3d& w) {
+  if (hand.tip_radius_m > 0) return {Vector3d::Zero()};
+  const Vector3d a = w.unitOrthogonal(), b = w.cross(a);
+  std::vector<Vector3d> out;
+  for (int i = -2; i <= 2; ++i)
+    for (int j = -2; j <= 2; ++j) out.push_back(hand.pad_width_m / 4 * (i * a + j * b));
+  return out;
+}
+
+struct Touch {
+  bool touched = false, inside_at_start = false;
+  Vector3d centre = Vector3d::Zero(), point = Vector3d::Zero(), normal = Vector3d::Zero();
+};
+
+// Moves a fingertip from `start` towards `stop` until it touches the object
+// (sphere tracing on the distance; a sphere touches at distance tip_radius_m, a
+// pad when one of its points is within 0.2 mm).
+Touch close_finger(const TrueObject& o, const ClosingHand& hand, const std::vector<Vector3d>& samples,
+                   const Vector3d& start, const Vector3d& stop) {
+  constexpr double kContact = 2e-4;
+  const double reach = hand.tip_radius_m + kContact;
+  const double length = (stop - start).norm();
+  const Vector3d dir = length > 0 ? Vector3d((stop - start) / length) : Vector3d::UnitX();
+  Touch t;
+  double travelled = 0;
+  for (int step = 0; step < 4000; ++step) {
+    const Vector3d c = start + travelled * dir;
+    double nearest = std::numeric_limits<double>::infinity();
+    Vector3d n, nearest_point;
+    for (const Vector3d& s : samples) {
+      Vector3d ns;
+      const double d = object_distance(o, c + s, &ns);
+      if (d < nearest) nearest = d, n = ns, nearest_point = c + s;
+    }
+    if (nearest <= reach) {
+      t.touched = true;
+      t.inside_at_start = step == 0;
+      t.centre = c;
+      t.normal = n.normalized();
+      t.point = nearest_point - std::max(nearest, 0.0) * t.normal;  // the surface point under the tip
+      return t;
+    }
+    // Half the clearance: the cylinder and ellipsoid distances are close, not exact.
+    travelled += std::max(0.5 * (nearest - hand.tip_radius_m), 1e-4);
+    if (travelled >= length) return t;
+  }
+  return t;
+}
+
+}  // namespace
+
+bool Closing::holds(double mu) const {
+  return touched[0] && touched[1] && fits && clear_of_table && centred && min_mu && *min_mu <= mu + 1e-9;
+}
+
+ClosingHand ClosingHand::from(const Settings& s) {
+  ClosingHand h;
+  h.tip_radius_m = s.hand.tip_radius_m;
+  h.pad_width_m = s.grasp.fingertip_width_m;
+  h.max_opening_m = s.grasp.max_amplitude_m;
+  h.palm_centre_m = Vector3d(s.hand.palm_box_centre_m[0], s.hand.palm_box_centre_m[1], s.hand.palm_box_centre_m[2]);
+  h.palm_size_m = Vector3d(s.hand.palm_box_size_m[0], s.hand.palm_box_size_m[1], s.hand.palm_box_size_m[2]);
+  return h;
+}
+
+namespace {
 
 // Length of the object along the line through m with direction w (entry to exit).
 double extent_along(const TrueObject& o, const Vector3d& m, const Vector3d& w) {
@@ -142,6 +209,59 @@ double extent_along(const TrueObject& o, const Vector3d& m, const Vector3d& w) {
 }
 
 }  // namespace
+
+Closing close_hand(const TrueObject& o, const TruePlane& table, const std::array<Vector3d, 2>& contacts,
+                   const std::optional<Isometry3d>& T_camera_palm, const ClosingHand& hand,
+                   double com_max_distance_m, double table_clearance_m) {
+  Closing c;
+  const Vector3d m = 0.5 * (contacts[0] + contacts[1]);
+  const Vector3d w = (contacts[1] - contacts[0]).norm() > 1e-12 ? Vector3d((contacts[1] - contacts[0]).normalized())
+                                                                 : Vector3d::UnitX();
+  const double half = 0.5 * hand.max_opening_m + hand.tip_radius_m;
+  const std::vector<Vector3d> samples = tip_samples(hand, w);
+  const std::array<Vector3d, 2> start = {m - half * w, m + half * w};
+  const std::array<Touch, 2> t = {close_finger(o, hand, samples, start[0], m),
+                                  close_finger(o, hand, samples, start[1], m)};
+  c.true_extent_m = extent_along(o, m, w);
+  c.fits = !t[0].inside_at_start && !t[1].inside_at_start && c.true_extent_m <= hand.max_opening_m;
+  double lowest = std::numeric_limits<double>::infinity();
+  for (int f = 0; f < 2; ++f) {
+    c.touched[f] = t[f].touched;
+    c.touch[f] = t[f].point;
+    c.normal[f] = t[f].normal;
+    const Vector3d end = t[f].touched ? t[f].centre : m;
+    for (const Vector3d& s : samples)
+      for (const Vector3d& p : {start[f], end})
+        lowest = std::min(lowest, table.height(p + s) - hand.tip_radius_m);
+  }
+  c.lowest_tip_m = lowest;
+  if (T_camera_palm) {
+    double palm = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < 8; ++k) {
+      const Vector3d corner(k & 1 ? 0.5 : -0.5, k & 2 ? 0.5 : -0.5, k & 4 ? 0.5 : -0.5);
+      palm = std::min(palm, table.height(*T_camera_palm * (hand.palm_centre_m + hand.palm_size_m.cwiseProduct(corner))));
+    }
+    c.lowest_palm_m = palm;
+  }
+  c.clear_of_table = c.lowest_tip_m >= table_clearance_m && (!c.lowest_palm_m || *c.lowest_palm_m >= table_clearance_m);
+  if (!(c.touched[0] && c.touched[1])) return c;
+  const Vector3d line = c.touch[1] - c.touch[0];
+  if (line.norm() < 1e-6) return c;  // the fingers met on an edge: no grasp across
+  const Vector3d u = line.normalized();
+  // Finger 1 pushes along +u, finger 2 along -u; each against its inward normal -n.
+  c.angle_rad = {std::acos(std::clamp(-c.normal[0].dot(u), -1.0, 1.0)),
+                 std::acos(std::clamp(c.normal[1].dot(u), -1.0, 1.0))};
+  const double worst = std::max(c.angle_rad[0], c.angle_rad[1]);
+  for (double mu : kMuGrid)
+    if (worst <= std::atan(mu) + 1e-12) {
+      c.min_mu = mu;
+      break;
+    }
+  const Vector3d r = o.com - c.touch[0];
+  c.com_distance_m = (r - r.dot(u) * u).norm();
+  c.centred = c.com_distance_m <= com_max_distance_m;
+  return c;
+}
 
 std::string truth_path_for(const std::string& cloud_path) {
   fs::path p(cloud_path);
@@ -163,7 +283,7 @@ json score_against_truth(const std::string& path, const Cloud& cloud, const Scen
   std::vector<double> best_iou(truth.objects.size(), 0.0);
   std::vector<int> best_found(truth.objects.size(), -1);
   json per_object = json::array();
-  const double cone = std::atan(s.truth.mu);
+  const ClosingHand hand = ClosingHand::from(s);
   for (const ObjectResult& o : r.objects) {
     std::map<std::uint32_t, std::size_t> overlap;
     for (std::uint32_t i : o.indices) ++overlap[cloud.labels[i]];
@@ -189,29 +309,31 @@ json score_against_truth(const std::string& path, const Cloud& cloud, const Scen
       continue;
     }
     const Grasp& g = o.grasps.front();
-    const Vector3d q1 = g.contacts[0].cast<double>(), q2 = g.contacts[1].cast<double>();
-    Vector3d n1, n2;
-    const double d1 = surface(t, q1, n1), d2 = surface(t, q2, n2);
-    const Vector3d w = (q2 - q1).norm() > 1e-12 ? Vector3d((q2 - q1).normalized()) : Vector3d::UnitX();
-    const double a1 = std::acos(std::clamp(-n1.dot(w), -1.0, 1.0)), a2 = std::acos(std::clamp(n2.dot(w), -1.0, 1.0));
-    const double extent = extent_along(t, 0.5 * (q1 + q2), w);
-    const double com_distance = ((t.com - q1) - (t.com - q1).dot(w) * w).norm();
-    const double h1 = truth.table_normal.dot(q1) + truth.table_offset;
-    const double h2 = truth.table_normal.dot(q2) + truth.table_offset;
-    const bool antipodal = a1 <= cone && a2 <= cone;
-    const bool width = g.width_m <= s.grasp.max_amplitude_m && extent <= s.grasp.max_amplitude_m;
-    const bool centred = com_distance <= s.truth.com_max_distance_m;
-    const bool off_table = h1 >= s.truth.table_clearance_m && h2 >= s.truth.table_clearance_m;
-    const bool ok = antipodal && width && centred && off_table;
+    const std::array<Vector3d, 2> q = {g.contacts[0].cast<double>(), g.contacts[1].cast<double>()};
+    std::optional<Isometry3d> palm;
+    if (g.hand) palm = g.hand->T_camera_palm;
+    const Closing c = close_hand(t, truth.table, q, palm, hand, s.truth.com_max_distance_m, s.truth.table_clearance_m);
+    const double d1 = std::abs(object_distance(t, q[0], nullptr)), d2 = std::abs(object_distance(t, q[1], nullptr));
+    const bool closure = c.min_mu && *c.min_mu <= s.truth.mu + 1e-9;
     j["grasp"] = {{"contact_distance_m", {json_number(d1), json_number(d2)}},
-                  {"true_normals", {json_point(n1), json_point(n2)}},
-                  {"normal_angles_rad", {json_number(a1), json_number(a2)}},
-                  {"true_extent_m", json_number(extent)},
-                  {"com_distance_m", json_number(com_distance)},
-                  {"contact_heights_m", {json_number(h1), json_number(h2)}},
+                  {"touched", {c.touched[0], c.touched[1]}},
+                  {"touch_points", {json_point(c.touch[0]), json_point(c.touch[1])}},
+                  {"true_normals", {json_point(c.normal[0]), json_point(c.normal[1])}},
+                  {"normal_angles_rad", {json_number(c.angle_rad[0]), json_number(c.angle_rad[1])}},
+                  {"min_mu", c.min_mu ? json(*c.min_mu) : json(nullptr)},
+                  {"true_extent_m", json_number(c.true_extent_m)},
+                  {"com_distance_m", json_number(c.com_distance_m)},
+                  {"lowest_tip_m", json_number(c.lowest_tip_m)},
+                  {"lowest_palm_m", c.lowest_palm_m ? json_number(*c.lowest_palm_m) : json(nullptr)},
                   {"criteria",
-                   {{"antipodal", antipodal}, {"width", width}, {"centre_of_mass", centred}, {"off_table", off_table}}},
-                  {"success", ok}};
+                   {{"touches", c.touched[0] && c.touched[1]},
+                    {"fits", c.fits},
+                    {"force_closure", closure},
+                    {"centre_of_mass", c.centred},
+                    {"clear_of_table", c.clear_of_table}}},
+                  {"success", c.holds(s.truth.mu)}};
+    // The smallest mu at which every criterion holds (none: some other criterion fails).
+    j["holds_at_mu"] = c.holds(kMuGrid.back()) ? json(*c.min_mu) : json(nullptr);
     per_object.push_back(j);
   }
   // A true object's verdict is that of its best-overlapping segment's grasp.
@@ -220,9 +342,12 @@ json score_against_truth(const std::string& path, const Cloud& cloud, const Scen
   for (std::size_t k = 0; k < truth.objects.size(); ++k) {
     const TrueObject& t = truth.objects[k];
     bool ok = false;
+    json holds_at = nullptr;
     for (const json& p : per_object)
-      if (p["object"] == best_found[k] && p.contains("grasp") && p["grasp"].is_object())
+      if (p["object"] == best_found[k] && p.contains("grasp") && p["grasp"].is_object()) {
         ok = p["grasp"]["success"].get<bool>();
+        holds_at = p["holds_at_mu"];
+      }
     const bool rec = best_iou[k] >= s.truth.min_iou;
     recalled += rec;
     succeeded += ok;
@@ -232,7 +357,8 @@ json score_against_truth(const std::string& path, const Cloud& cloud, const Scen
                        {"matched_object", best_found[k] >= 0 ? json(best_found[k]) : json(nullptr)},
                        {"iou", json_number(best_iou[k])},
                        {"recalled", rec},
-                       {"success", ok}});
+                       {"success", ok},
+                       {"holds_at_mu", holds_at}});
   }
   const double n = double(std::max<std::size_t>(1, truth.objects.size()));
   return {{"file", fs::path(path).filename().string()},

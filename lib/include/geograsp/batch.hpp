@@ -67,8 +67,9 @@ class SummaryBuilder {
   std::map<std::string, Stats> by_name_;
   struct TruthStats {
     std::size_t objects = 0, recalled = 0, succeeded = 0;
+    std::array<std::size_t, 12> holds_at{};  // objects whose best grasp holds at each mu of kMuGrid
   };
-  std::map<std::string, TruthStats> truth_;  // by category
+  std::map<std::string, TruthStats> truth_;  // "(all)", by category and by group (basic, complex, ycb)
 };
 
 }  // namespace geograsp

@@ -38,6 +38,9 @@ struct InitialPoints {
 InitialPoints initial_points(const std::vector<Vec3>& points, const std::vector<std::uint32_t>& cut, const Vec3& axis,
                              const Vec3& table_normal, float top_view_cos);
 
+/// p1, p2 = the points of `cut` with the smallest and largest coordinate along ip.direction.
+void take_extremes(const std::vector<Vec3>& points, const std::vector<std::uint32_t>& cut, InitialPoints& ip);
+
 /// r = area_radius_factor x fingertip width, or shrink x w_obj / 2 when w_obj <= 2r.
 float area_radius(float object_width_m, float fingertip_width_m, float radius_factor, float shrink);
 

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "geograsp/completion.hpp"
 #include "geograsp/cloud.hpp"
 #include "geograsp/arm.hpp"
 #include "geograsp/frames.hpp"
@@ -47,6 +48,13 @@ struct ObjectResult {
   std::size_t filtered_points = 0;     ///< after outlier removal
   ObjectAxis axis;
   double distance_to_camera_m = 0.0;  ///< of the centroid
+  /// grasp.method = completed: whether the object was mirrored, the plane's offset
+  /// behind the visible centroid, and the share of mirrored points the view contradicts.
+  struct Completed {
+    bool mirrored = false;
+    double offset_m = 0.0, violations = 0.0;
+  };
+  std::optional<Completed> completion;
   InitialPoints initial;
   bool has_initial = false;
   std::array<Vec3, 2> initial_points{};
@@ -81,9 +89,16 @@ struct SceneResult {
 /// The whole method on one cloud (in its own frame; `frame` maps it to the camera).
 SceneResult compute_grasps(const Cloud& cloud, const CameraFrame& frame, const Settings& settings);
 
+/// What grasp.method = completed needs of the scene around an object: what the
+/// camera measured (every point of the cloud, camera frame) and the table plane.
+struct SceneView {
+  const ViewDepth* view = nullptr;
+  std::optional<Plane> table;
+};
+
 /// Stages 4-9 on one object's points (camera frame). threads > 1 shares the
 /// outlier filter's searches on large objects; the result does not change.
 ObjectResult grasp_object(const std::vector<Vec3>& points, const Vec3& table_normal, const GraspSettings& settings,
-                          int threads = 1);
+                          int threads = 1, const SceneView& scene = {});
 
 }  // namespace geograsp

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "geograsp/geometry.hpp"
@@ -51,6 +52,13 @@ struct RankingOptions {
   /// point, pairs no narrower than the initial points (2% slack on the second
   /// contact), and r1 >= 1 and r2 >= 1.
   bool original_filters = false;
+  /// grasp.method = completed: pairs must be in force closure on their estimated
+  /// normals (both within this angle of the line; 0: off), pass near the centroid
+  /// (0: off) and lie above the table (none: off).
+  double closure_max_angle_rad = 0;
+  double centre_max_distance_m = 0;
+  std::optional<Plane> table;
+  double min_contact_height_m = 0;
   Vec3 centroid = Vec3::Zero();
   Vec3 p1 = Vec3::Zero(), p2 = Vec3::Zero();  ///< the initial points
 };

@@ -56,6 +56,9 @@ struct ClusterSettings {
 
 /// Stages 4-9: one object.
 struct GraspSettings {
+  /// paper: the paper's method as published; original: with the original code's extra filters;
+  /// completed: the hidden side completed from symmetry, pairs kept only in force closure (README).
+  std::string method = "paper";
   std::int64_t outlier_neighbours = 50;  ///< statistical outlier removal: k
   double outlier_stddev = 1.0;           ///< statistical outlier removal: std-dev multiplier
   std::int64_t min_object_points = 10;   ///< fewer after filtering: too_few_points
@@ -71,6 +74,16 @@ struct GraspSettings {
   double w2 = 1.0;
   std::int64_t top_k = 1;
   bool original_filters = false;  ///< the original code's extra candidate filters (not in the paper)
+  // grasp.method = completed:
+  double closure_mu = 0.3;               ///< pairs whose estimated normals are within atan(this) of the line
+  double centre_max_distance_m = 0.015;  ///< ... and whose line passes this near the completed centroid
+  double min_contact_height_m = 0.02;    ///< ... and whose contacts are this high above the table
+  double mirror_max_angle_rad = 1.05;
+  double mirror_angle_step_rad = 0.175;
+  double mirror_max_offset_m = 0.15;
+  double mirror_tolerance_m = 0.01;
+  double mirror_max_violations = 0.10;
+  double view_cell_rad = 0.003;
 };
 
 /// Hand pose (paper, "Estimation of hand pose"). A profile (hand.profile) sets
@@ -87,6 +100,9 @@ struct HandSettings {
   Mat4 T_flange_palm = {-1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1, 0.14052, 0, 0, 0, 1};  ///< Tz(0.14052) Rz(pi)
   double pregrasp_distance_m = 0.10;  ///< pre-grasp: further back along X_H
   double lift_m = 0.15;               ///< lift: raised along the table normal
+  /// The palm as a box in the palm frame (Allegro URDF base_link collision box), for collision checks.
+  std::array<double, 3> palm_box_centre_m = {-0.0093, 0.0, -0.0475};
+  std::array<double, 3> palm_box_size_m = {0.0408, 0.113, 0.095};
 };
 
 /// The arm: a 7-DoF S-R-S arm (PA-10) with closed-form inverse kinematics.
@@ -109,7 +125,7 @@ struct TruthSettings {
   bool enabled = true;                 ///< score when a truth file is found
   double mu = 0.5;                     ///< friction coefficient: cone half-angle atan(mu)
   double com_max_distance_m = 0.03;    ///< the contact line must pass this near the true centre of mass
-  double table_clearance_m = 0.005;    ///< contacts nearer the table than this are on the resting face
+  double table_clearance_m = 0.0;      ///< fingertips and palm must stay this far above the true table
   double min_iou = 0.5;                ///< a true object is recalled by a segment with at least this IoU
 };
 
@@ -258,6 +274,39 @@ void for_each_param(S& s, F&& f) {
     ParamSpec{"", "Weight of r1 (distance to the cutting plane, perpendicularity).", 0, 1000, true});
   f("grasp.w2", s.grasp.w2, ParamSpec{"", "Weight of r2 (curvature, antipodality).", 0, 1000, true});
   f("grasp.top_k", s.grasp.top_k, ParamSpec{"", "Grasps kept per object, best first.", 1, 10000});
+  f("grasp.method", s.grasp.method,
+    ParamSpec{"",
+              "paper: the published method; original: with the original code's filters (as "
+              "grasp.original_filters); completed: ours, the hidden side completed by symmetry, then the paper's "
+              "stages on the completed object, keeping pairs in force closure (README, \"Grasps that hold\").",
+              -kInf,
+              kInf,
+              false,
+              {"paper", "original", "completed"}});
+  f("grasp.closure_mu", s.grasp.closure_mu,
+    ParamSpec{"", "completed: keep pairs whose estimated normals lie within atan(this) of the contact line.", 0, 10,
+              true});
+  f("grasp.centre_max_distance_m", s.grasp.centre_max_distance_m,
+    ParamSpec{"m", "completed: keep pairs whose line passes this near the completed object's centroid.", 0, 1, true});
+  f("grasp.min_contact_height_m", s.grasp.min_contact_height_m,
+    ParamSpec{"m", "completed: keep pairs whose contacts are at least this high above the table (fingertips clear).",
+              0, 1});
+  f("grasp.mirror_max_angle_rad", s.grasp.mirror_max_angle_rad,
+    ParamSpec{"rad", "completed: mirror-plane normals searched within this of the horizontal view direction.", 0,
+              1.5708});
+  f("grasp.mirror_angle_step_rad", s.grasp.mirror_angle_step_rad,
+    ParamSpec{"rad", "completed: step of that search.", 0.01, 1.5708, true});
+  f("grasp.mirror_max_offset_m", s.grasp.mirror_max_offset_m,
+    ParamSpec{"m", "completed: mirror planes searched up to this far behind the visible centroid.", 0, 1});
+  f("grasp.mirror_tolerance_m", s.grasp.mirror_tolerance_m,
+    ParamSpec{"m", "completed: a mirrored point this far in front of the measured depth contradicts the view.", 0,
+              1});
+  f("grasp.mirror_max_violations", s.grasp.mirror_max_violations,
+    ParamSpec{"", "completed: share of mirrored points allowed to contradict the view.", 0, 1});
+  f("grasp.view_cell_rad", s.grasp.view_cell_rad,
+    ParamSpec{"rad", "completed: cell of the image-plane depth grid the view test uses (about 2 pixels of a "
+                     "640x480 camera).",
+              0.0005, 0.1, true});
   f("grasp.original_filters", s.grasp.original_filters,
     ParamSpec{"",
               "Apply the original implementation's filters, which the paper does not describe: candidates no "
@@ -297,6 +346,10 @@ void for_each_param(S& s, F&& f) {
     ParamSpec{"m", "Pre-grasp pose: this much further back along X_H (paper: 10 cm).", 0, 1});
   f("hand.lift_m", s.hand.lift_m,
     ParamSpec{"m", "Lift pose: the grasp pose raised this much along the table normal (paper: 15 cm).", 0, 1});
+  f("hand.palm_box_centre_m", s.hand.palm_box_centre_m,
+    ParamSpec{"m", "Centre of the palm's collision box in the palm frame (Allegro: its URDF base_link box).", -1, 1});
+  f("hand.palm_box_size_m", s.hand.palm_box_size_m,
+    ParamSpec{"m", "Size of the palm's collision box along X_H, Y_H, Z_H (Allegro: 0.0408 x 0.113 x 0.095).", 0, 1});
   f("arm.enabled", s.arm.enabled,
     ParamSpec{"", "Solve the arm's inverse kinematics for the pre-grasp, grasp and lift of every grasp."});
   f("arm.model", s.arm.model,
@@ -322,12 +375,15 @@ void for_each_param(S& s, F&& f) {
   f("truth.enabled", s.truth.enabled,
     ParamSpec{"", "Score each object against CLOUD.truth.json when it sits beside the cloud (geograsp-synth)."});
   f("truth.mu", s.truth.mu,
-    ParamSpec{"", "Friction coefficient: a contact is antipodal when its true normal is within atan(mu) of the line.",
+    ParamSpec{"", "Friction coefficient of the closing test: force closure when the line between the touch points is "
+                  "within atan(mu) of both inward true normals.",
               0, 10});
   f("truth.com_max_distance_m", s.truth.com_max_distance_m,
-    ParamSpec{"m", "The contact line must pass at most this far from the true centre of mass.", 0, 1});
+    ParamSpec{"m", "The line between the touch points must pass at most this far from the true centre of mass.", 0,
+              1});
   f("truth.table_clearance_m", s.truth.table_clearance_m,
-    ParamSpec{"m", "A contact nearer the true table plane than this is on the face the object rests on.", 0, 1});
+    ParamSpec{"m", "Fingertips (along their closing paths) and the palm box must stay this far above the true table.",
+              0, 1});
   f("truth.min_iou", s.truth.min_iou,
     ParamSpec{"", "A true object counts as segmented (recall) when a found object overlaps it with this IoU.", 0, 1});
   f("compute.threads", s.compute.threads,
