@@ -55,14 +55,11 @@ double contradiction(const std::vector<Vec3>& sample, const Vec3& n, float offse
 
 }  // namespace
 
-Completion complete_by_symmetry(const std::vector<Vec3>& pts, const Vec3& table_normal, const ViewDepth& view,
-                                const SymmetrySettings& s) {
+Completion complete_by_symmetry(const std::vector<Vec3>& pts, const Vec3& c, const Vec3& table_normal,
+                                const ViewDepth& view, const SymmetrySettings& s) {
   Completion out;
   out.points = pts;
   if (pts.empty() || view.empty()) return out;
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  for (const Vec3& p : pts) sum += p.cast<double>();
-  const Vec3 c = (sum / double(pts.size())).cast<float>();
   const Vec3 up = table_normal.normalized();
   // The horizontal direction away from the camera; none when looking straight down.
   const Vec3 away = c - c.dot(up) * up;

@@ -151,6 +151,12 @@ void write_to_socket(const std::string& path, std::string_view text) {
   ::close(fd);
 }
 
+// The kinds of path no output is ever written to.
+void refuse_unwritable_kind(const std::string& path, mode_t mode) {
+  if (S_ISDIR(mode)) throw InputError(path, "is a directory");
+  if (S_ISBLK(mode)) throw InputError(path, "is a block device: geograsp never writes to one");
+}
+
 }  // namespace
 
 void write_output(const std::string& path, std::string_view text) {
@@ -178,8 +184,7 @@ void write_output(const std::string& path, std::string_view text) {
     }
   }
   if (S_ISREG(st.st_mode)) return replace_atomically(path, path, &st, text);
-  if (S_ISDIR(st.st_mode)) throw InputError(path, "is a directory");
-  if (S_ISBLK(st.st_mode)) throw InputError(path, "is a block device: geograsp never writes to one");
+  refuse_unwritable_kind(path, st.st_mode);
   if (S_ISSOCK(st.st_mode)) return write_to_socket(path, text);
   write_in_place(path, text);  // character devices, FIFOs (waits for a reader, as `>` does)
 }
@@ -196,8 +201,7 @@ std::FILE* open_output_stream(const std::string& path, bool append) {
   }
   struct stat st {};
   if (::stat(path.c_str(), &st) == 0) {
-    if (S_ISDIR(st.st_mode)) throw InputError(path, "is a directory");
-    if (S_ISBLK(st.st_mode)) throw InputError(path, "is a block device: geograsp never writes to one");
+    refuse_unwritable_kind(path, st.st_mode);
     if (S_ISSOCK(st.st_mode)) throw InputError(path, "is a socket: stream JSON Lines to it through a pipe");
   }
   std::FILE* f = std::fopen(path.c_str(), append ? "ab" : "wb");

@@ -96,7 +96,7 @@ ObjectResult grasp_object(const std::vector<Vec3>& raw, const Vec3& table_normal
   if (completed && scene.view) {
     const SymmetrySettings mirror{s.mirror_max_angle_rad, s.mirror_angle_step_rad, s.mirror_max_offset_m,
                                   s.mirror_tolerance_m, s.mirror_max_violations};
-    Completion c = complete_by_symmetry(pts, table_normal, *scene.view, mirror);
+    Completion c = complete_by_symmetry(pts, o.axis.centroid, table_normal, *scene.view, mirror);
     o.completion = {c.mirrored, c.offset_m, c.violations};
     pts = std::move(c.points);
     if (c.mirrored) o.axis = object_axis(pts, table_normal);

@@ -44,12 +44,12 @@ double scale01(double v, double lo, double hi) {
 }
 // grasp.method = completed: force closure on the estimated normals (unoriented,
 // as the paper's |cos|), the line near the centroid, the contacts above the table.
-bool holds(const Candidate& a, const Candidate& b, const RankingOptions& o) {
+// min_cos = cos(o.closure_max_angle_rad), computed once per ranking.
+bool holds(const Candidate& a, const Candidate& b, const RankingOptions& o, float min_cos) {
   const Vec3 u = (b.point - a.point).normalized();
-  if (o.closure_max_angle_rad > 0) {
-    const float c = float(std::cos(o.closure_max_angle_rad));
-    if (std::abs(u.dot(a.surface.normal)) < c || std::abs(u.dot(b.surface.normal)) < c) return false;
-  }
+  if (o.closure_max_angle_rad > 0 &&
+      (std::abs(u.dot(a.surface.normal)) < min_cos || std::abs(u.dot(b.surface.normal)) < min_cos))
+    return false;
   if (o.centre_max_distance_m > 0) {
     const Vec3 r = o.centroid - a.point;
     if ((r - r.dot(u) * u).norm() > o.centre_max_distance_m) return false;
@@ -87,6 +87,7 @@ Ranking rank_pairs(const std::vector<Candidate>& q1, const std::vector<Candidate
   const float initial_width = (o.p2 - o.p1).norm();
   const float min_centroid1 = (o.p1 - o.centroid).norm(), min_centroid2 = (o.p2 - o.centroid).norm();
   const bool checks = o.closure_max_angle_rad > 0 || o.centre_max_distance_m > 0 || o.table.has_value();
+  const float min_cos = float(std::cos(o.closure_max_angle_rad));
   for (std::uint32_t i = 0; i < q1.size(); ++i) {
     const Vec3& a = q1[i].point;
     if (o.original_filters && ((a - o.centroid).norm() < min_centroid1 || (a - o.p2).norm() < initial_width)) {
@@ -110,7 +111,7 @@ Ranking rank_pairs(const std::vector<Candidate>& q1, const std::vector<Candidate
         ++r.filtered;
         continue;
       }
-      if (checks && !holds(q1[i], q2[j], o)) {
+      if (checks && !holds(q1[i], q2[j], o, min_cos)) {
         ++r.filtered;
         continue;
       }

@@ -152,9 +152,9 @@ Touch close_finger(const TrueObject& o, const ClosingHand& hand, const std::vect
   for (int step = 0; step < 4000; ++step) {
     const Vector3d c = start + travelled * dir;
     double nearest = std::numeric_limits<double>::infinity();
-    Vector3d n, nearest_point;
+    Vector3d n = Vector3d::Zero(), nearest_point = c;
     for (const Vector3d& s : samples) {
-      Vector3d ns;
+      Vector3d ns = Vector3d::Zero();
       const double d = object_distance(o, c + s, &ns);
       if (d < nearest) nearest = d, n = ns, nearest_point = c + s;
     }
@@ -176,7 +176,7 @@ Touch close_finger(const TrueObject& o, const ClosingHand& hand, const std::vect
 }  // namespace
 
 bool Closing::holds(double mu) const {
-  return touched[0] && touched[1] && fits && clear_of_table && centred && min_mu && *min_mu <= mu + 1e-9;
+  return touched[0] && touched[1] && fits && clear_of_table && centred && force_closure(mu);
 }
 
 ClosingHand ClosingHand::from(const Settings& s) {
@@ -314,7 +314,6 @@ json score_against_truth(const std::string& path, const Cloud& cloud, const Scen
     if (g.hand) palm = g.hand->T_camera_palm;
     const Closing c = close_hand(t, truth.table, q, palm, hand, s.truth.com_max_distance_m, s.truth.table_clearance_m);
     const double d1 = std::abs(object_distance(t, q[0], nullptr)), d2 = std::abs(object_distance(t, q[1], nullptr));
-    const bool closure = c.min_mu && *c.min_mu <= s.truth.mu + 1e-9;
     j["grasp"] = {{"contact_distance_m", {json_number(d1), json_number(d2)}},
                   {"touched", {c.touched[0], c.touched[1]}},
                   {"touch_points", {json_point(c.touch[0]), json_point(c.touch[1])}},
@@ -328,7 +327,7 @@ json score_against_truth(const std::string& path, const Cloud& cloud, const Scen
                   {"criteria",
                    {{"touches", c.touched[0] && c.touched[1]},
                     {"fits", c.fits},
-                    {"force_closure", closure},
+                    {"force_closure", c.force_closure(s.truth.mu)},
                     {"centre_of_mass", c.centred},
                     {"clear_of_table", c.clear_of_table}}},
                   {"success", c.holds(s.truth.mu)}};

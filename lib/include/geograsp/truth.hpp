@@ -51,6 +51,7 @@ struct Closing {
   std::optional<double> lowest_palm_m;    ///< lowest palm-box corner above the table (with a palm pose)
   std::optional<double> min_mu;           ///< smallest mu of kMuGrid with force closure; none above 1.2
   bool fits = false, clear_of_table = false, centred = false;
+  bool force_closure(double mu) const { return min_mu && *min_mu <= mu + 1e-9; }
   bool holds(double mu) const;            ///< every criterion, force closure at mu
 };
 
