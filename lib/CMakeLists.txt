@@ -19,6 +19,7 @@ add_library(geograsp
   src/object_axis.cpp
   src/grasping_areas.cpp
   src/completion.cpp
+  src/centre_line.cpp
   src/surface.cpp
   src/ranking.cpp
   src/profiles.cpp

@@ -21,6 +21,7 @@ add_executable(geograsp_tests
   test_render.cpp
   test_output_paths.cpp
   test_truth.cpp
+  test_centre_line.cpp
   fuzz/targets.cpp
 )
 target_link_libraries(geograsp_tests PRIVATE geograsp geograsp_render geograsp_synth Catch2::Catch2 liblzf::liblzf ${PCL_LIBRARIES}

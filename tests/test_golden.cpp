@@ -1,6 +1,6 @@
-// Golden files: every bundled sample's output (tests/golden, written by
-// scripts/update-golden.sh) against a fresh run, with tolerances, and a
-// readable account of what moved.
+// Golden files: every bundled sample's output for the paper's method and the
+// default (tests/golden/<method>, written by scripts/update-golden.sh) against a
+// fresh run, with tolerances, and a readable account of what moved.
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
@@ -109,13 +109,17 @@ std::vector<std::string> golden_files() {
 }  // namespace
 
 TEST_CASE("golden files: every bundled sample gives its recorded output", "[golden]") {
+  // tests/golden/<method>/<set>/<sample>.json, each method named explicitly.
   const std::vector<std::string> files = golden_files();
-  REQUIRE(files.size() >= 200);  // 193 objects in their poses, 5 scenes, 10 real clouds
+  REQUIRE(files.size() >= 2 * 208);  // per method: 193 objects in their poses, 5 scenes, 10 real clouds
   std::size_t failed = 0;
   for (const std::string& file : files) {
     const json golden = json::parse(test::read_bytes(file));
     const std::string sample = golden["input"]["path"].get<std::string>();
-    const std::vector<std::string> diffs = compare(golden, fresh(sample));
+    const std::string method = fs::path(file).parent_path().parent_path().filename().string();
+    INFO(file);
+    REQUIRE((method == "paper" || method == "completed"));
+    const std::vector<std::string> diffs = compare(golden, fresh(sample, {"grasp.method=" + method}));
     if (diffs.empty()) continue;
     ++failed;
     std::string text = sample + " differs from " + fs::path(file).filename().string() + ":";
@@ -126,11 +130,11 @@ TEST_CASE("golden files: every bundled sample gives its recorded output", "[gold
   CHECK(failed == 0);
 }
 
-TEST_CASE("golden files: a changed ranking weight is caught", "[golden]") {
+TEST_CASE("golden files: a changed ranking weight is caught (paper)", "[golden]") {
   const std::string sample = "data/samples/scenes/clear_5.pcd";
-  const json golden = json::parse(test::read_bytes(test::source_path("tests/golden/scenes/clear_5.json")));
-  CHECK(compare(golden, fresh(sample)).empty());
-  const auto diffs = compare(golden, fresh(sample, {"grasp.w1=2.0"}));
+  const json golden = json::parse(test::read_bytes(test::source_path("tests/golden/paper/scenes/clear_5.json")));
+  CHECK(compare(golden, fresh(sample, {"grasp.method=paper"})).empty());
+  const auto diffs = compare(golden, fresh(sample, {"grasp.method=paper", "grasp.w1=2.0"}));
   CHECK(!diffs.empty());
   bool rank_moved = false;
   for (const auto& d : diffs) rank_moved = rank_moved || d.find("rank") != std::string::npos;

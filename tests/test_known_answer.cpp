@@ -45,6 +45,7 @@ Case run(const synth::Shape& shape, const std::vector<std::string>& overrides = 
   Case c{shape, {}, cam.T_world_camera.inverse()};
   const Cloud cloud = synth::render(cam, {shape}, &table);
   Settings s;
+  s.grasp.method = "paper";  // these cases check the paper's stages; completed has its own below
   for (const auto& o : overrides) apply_override(s, o);
   c.result = compute_grasps(cloud, CameraFrame{}, s);
   REQUIRE(c.result.table_source == "ransac");

@@ -40,8 +40,8 @@ bool on_object(const test::Run& r, const ObjectResult& o, const Vec3& p) {
 
 }  // namespace
 
-TEST_CASE("osd_learn33: every object of the scene gets a grasp on its own points", "[real]") {
-  const test::Run r = test::run_file(test::sample("osd_learn33.pcd"));
+TEST_CASE("osd_learn33: every object of the scene gets a grasp on its own points (paper)", "[real]") {
+  const test::Run r = test::run_file(test::sample("osd_learn33.pcd"), {"grasp.method=paper"});
   CHECK(r.result.table_source == "ransac");
   std::size_t with_grasp = 0;
   for (const ObjectResult& o : r.result.objects) {
@@ -70,13 +70,38 @@ TEST_CASE("the OSD scenes are segmented like their ground truth", "[real]") {
   double sum = 0;
   for (const char* f : {"osd_learn0.pcd", "osd_learn28.pcd", "osd_learn33.pcd", "osd_learn40.pcd"}) {
     INFO(f);
-    const test::Run r = test::run_file(test::sample(f));
+    const test::Run r = test::run_file(test::sample(f), {"grasp.method=paper"});
     const double recall = segmentation_recall(r);
     CHECK(recall >= 0.6);
     sum += recall;
     for (const ObjectResult& o : r.result.objects) CHECK(!o.grasps.empty());
   }
   CHECK(sum / 4 >= 0.8);
+}
+
+TEST_CASE("osd scenes, completed (the default): a grasp across each object, or too wide for the hand", "[real]") {
+  for (const char* f : {"osd_learn0.pcd", "osd_learn28.pcd", "osd_learn33.pcd", "osd_learn40.pcd"}) {
+    INFO(f);
+    const test::Run r = test::run_file(test::sample(f));
+    std::size_t with_grasp = 0;
+    for (const ObjectResult& o : r.result.objects) {
+      INFO("object " << o.id << " " << to_string(o.status) << " " << o.message);
+      CHECK((o.status == ObjectStatus::ok || o.status == ObjectStatus::too_wide));
+      if (o.grasps.empty()) continue;
+      ++with_grasp;
+      const Grasp& g = o.grasps[0];
+      CHECK(g.width_m <= 0.177);
+      // The line passes near the object's completed centre, across the main axis.
+      const Vec3 u = (g.contacts[1] - g.contacts[0]).normalized();
+      const Vec3 r_c = o.axis.centroid - g.contacts[0];
+      CHECK((r_c - r_c.dot(u) * u).norm() < 0.03f);
+      CHECK(std::abs(u.dot(o.axis.axis)) < 0.05f);
+      // Level with the table (grasp.line_max_tilt_rad), the tips above it.
+      CHECK(std::abs(u.dot(r.result.table.plane.normal)) <= std::sin(0.175f) + 1e-4f);
+      for (const Vec3& p : g.contacts) CHECK(r.result.table.plane.signed_distance(p) > 0.012f);
+    }
+    CHECK(with_grasp + 1 >= r.result.objects.size());
+  }
 }
 
 TEST_CASE("labels: 1 on the table, 2 + k on object k", "[real]") {

@@ -3,6 +3,7 @@
 #include <cairo.h>
 
 #include <catch2/catch.hpp>
+#include <array>
 #include <cstring>
 
 #include "geograsp/errors.hpp"
@@ -68,9 +69,11 @@ TEST_CASE("render: PNG of the requested size, contacts drawn where they project"
       std::size_t checked = 0;
       for (const auto& o : run.result.objects) {
         if (o.grasps.empty()) continue;
+        std::array<Eigen::Vector2d, 2> both;
+        for (int c = 0; c < 2; ++c) REQUIRE(view.project(o.grasps[0].contacts[std::size_t(c)].cast<double>(), both[c]));
+        const bool apart = (both[0] - both[1]).norm() > 8;  // discs 7 px wide: each centre its own colour
         for (int c = 0; c < 2; ++c) {
-          Eigen::Vector2d uv;
-          REQUIRE(view.project(o.grasps[0].contacts[std::size_t(c)].cast<double>(), uv));
+          const Eigen::Vector2d uv = both[std::size_t(c)];
           const int x = int(std::lround(uv.x())), y = int(std::lround(uv.y()));
           if (x < 0 || y < 0 || x >= w || y >= h) continue;
           // Its disc, or a later one drawn over it (contacts of neighbouring objects
@@ -82,7 +85,7 @@ TEST_CASE("render: PNG of the requested size, contacts drawn where they project"
               found = found || px == colours::kThumb || px == colours::kFinger;
             }
           CHECK(found);
-          if (w == 1280) CHECK(img.at(x, y) == (c == 0 ? colours::kThumb : colours::kFinger));  // discs 7 px wide
+          if (w == 1280 && apart) CHECK(img.at(x, y) == (c == 0 ? colours::kThumb : colours::kFinger));
           ++checked;
         }
       }

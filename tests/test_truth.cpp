@@ -135,7 +135,7 @@ TEST_CASE("completed: the mirrored object's centre lies nearer the true one than
     const auto truth = nlohmann::json::parse(in);
     const auto& c = truth["objects"][0]["centre_of_mass"];
     const Eigen::Vector3f com(c[0].get<float>(), c[1].get<float>(), c[2].get<float>());
-    const test::Run paper = test::run_file(cloud);
+    const test::Run paper = test::run_file(cloud, {"grasp.method=paper"});
     const test::Run ours = test::run_file(cloud, {"grasp.method=completed"});
     INFO(name);
     REQUIRE(paper.result.objects.size() == 1);
@@ -150,4 +150,27 @@ TEST_CASE("completed: the mirrored object's centre lies nearer the true one than
     // The pick order still uses the visible centroid's distance.
     CHECK(o.distance_to_camera_m == Approx(paper.result.objects[0].distance_to_camera_m));
   }
+}
+
+TEST_CASE("completed (the default) holds where the paper's method does not, on bundled objects", "[truth][method]") {
+  // One of each basic kind and pose family; scored by closing the hand on the true shape.
+  std::size_t paper_holds = 0, ours_holds = 0, n = 0;
+  for (const std::string name : {"coke_standing", "coke_lying_z", "chips_lying_x", "milk_on_side_yaw45",
+                                 "cracker_box_standing_yaw90", "juice_on_back", "pink_ball_standing",
+                                 "sugar_box_standing", "tomato_soup_can_lying_yaw45", "mustard_bottle_standing"}) {
+    const std::string cloud = test::source_path("data/samples/objects/" + name + ".pcd");
+    const std::string truth = geograsp::truth_path_for(cloud);
+    const test::Run paper = test::run_file(cloud, {"grasp.method=paper"});
+    const test::Run ours = test::run_file(cloud);
+    REQUIRE(ours.settings.grasp.method == "completed");
+    const auto p = geograsp::score_against_truth(truth, paper.loaded.cloud, paper.result, paper.settings);
+    const auto o = geograsp::score_against_truth(truth, ours.loaded.cloud, ours.result, ours.settings);
+    INFO(name << ": " << o["per_object"].dump());
+    CHECK(o["objects"][0]["success"].get<bool>());
+    paper_holds += p["objects"][0]["success"].get<bool>();
+    ours_holds += o["objects"][0]["success"].get<bool>();
+    ++n;
+  }
+  CHECK(ours_holds == n);
+  CHECK(paper_holds <= n / 2);
 }

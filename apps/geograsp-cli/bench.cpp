@@ -8,10 +8,12 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <thread>
 #include <string>
 #include <vector>
 
+#include "geograsp/completion.hpp"
 #include "geograsp/errors.hpp"
 #include "geograsp/frames.hpp"
 #include "geograsp/io.hpp"
@@ -117,38 +119,60 @@ int run_bench(const BenchOptions& opt) {
     }
   }
 
-  // One object of 2-5k points after segmentation, through ranking (the paper's Table 3 measure).
+  // One object of 2-5k points after segmentation, through ranking (the paper's Table 3 measure), for
+  // the paper's method and the default; completed also needs the scene's view grid and table, built
+  // once per scene (their time is printed apart).
   {
-    std::vector<std::vector<geograsp::Vec3>> objects;
-    std::vector<geograsp::Vec3> normals;
+    struct Object {
+      std::vector<geograsp::Vec3> points;
+      geograsp::Vec3 table_normal;
+      std::size_t scene = 0;
+    };
+    std::vector<Object> objects;
+    std::vector<geograsp::SceneView> scenes;
+    std::vector<std::unique_ptr<geograsp::ViewDepth>> views;
+    std::vector<double> view_ms;
     std::size_t points = 0;
     geograsp::Settings s = base;
     s.hand.enabled = false;
     for (const std::string& f : clouds_in(root + "/objects")) {
       const geograsp::LoadedCloud loaded = geograsp::read_cloud(f);
       const geograsp::SceneResult res = geograsp::compute_grasps(loaded.cloud, geograsp::CameraFrame{}, s);
+      const auto t0 = Clock::now();
+      views.push_back(std::make_unique<geograsp::ViewDepth>(loaded.cloud.points, float(s.grasp.view_cell_rad)));
+      view_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+      geograsp::SceneView scene;
+      scene.view = views.back().get();
+      if (res.table.found) scene.table = res.table.plane;
+      scene.tip_radius_m = s.hand.tip_radius_m;
+      scenes.push_back(scene);
       for (const auto& o : res.objects) {
         if (o.indices.size() < 2000 || o.indices.size() > 5000) continue;
-        objects.emplace_back();
-        for (std::uint32_t i : o.indices) objects.back().push_back(loaded.cloud.points[i]);
-        normals.push_back(res.table_normal);
-        points += o.indices.size();
+        Object obj{{}, res.table_normal, scenes.size() - 1};
+        for (std::uint32_t i : o.indices) obj.points.push_back(loaded.cloud.points[i]);
+        points += obj.points.size();
+        objects.push_back(std::move(obj));
       }
     }
     const std::size_t n = objects.size();
-    for (int threads : {1, 2}) {
-      std::vector<double> per_object;
-      for (std::size_t k = 0; k < n; ++k) {
-        std::vector<double> t;
-        for (int r = 0; r < opt.repeat; ++r)
-          t.push_back(geograsp::grasp_object(objects[k], normals[k], s.grasp, threads).time_ms);
-        per_object.push_back(median(t));
+    std::printf("\none object after segmentation, through ranking: %zu objects of 2,000-5,000 points (mean %.0f)\n", n,
+                n ? double(points) / double(n) : 0.0);
+    for (const char* method : {"paper", "completed"}) {
+      s.grasp.method = method;
+      for (int threads : {1, 2}) {
+        std::vector<double> per_object;
+        for (const Object& o : objects) {
+          std::vector<double> t;
+          for (int r = 0; r < opt.repeat; ++r)
+            t.push_back(geograsp::grasp_object(o.points, o.table_normal, s.grasp, threads, scenes[o.scene]).time_ms);
+          per_object.push_back(median(t));
+        }
+        std::printf("  %-9s %d thread%s: median %.2f ms, max %.2f ms\n", method, threads, threads > 1 ? "s" : " ",
+                    median(per_object),
+                    per_object.empty() ? 0.0 : *std::max_element(per_object.begin(), per_object.end()));
       }
-      std::printf("%sone object after segmentation, through ranking, %d thread%s: %zu objects of 2,000-5,000 points "
-                  "(mean %.0f): median %.2f ms, max %.2f ms\n",
-                  threads == 1 ? "\n" : "", threads, threads > 1 ? "s" : "", n, n ? double(points) / double(n) : 0.0,
-                  median(per_object), per_object.empty() ? 0.0 : *std::max_element(per_object.begin(), per_object.end()));
     }
+    std::printf("  completed's view grid, once per scene: median %.2f ms\n", median(view_ms));
   }
 
   // Scaling: scene size (camera resolution) and number of objects.

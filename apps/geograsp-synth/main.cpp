@@ -24,6 +24,7 @@ struct Options {
   std::uint64_t seed = 1;
   bool no_noise = false;
   int count = 500;
+  std::uint64_t camera_seed = 0;  ///< objects: 0 = the bundled poses; otherwise random distances and elevations
 };
 
 const ObjectModel& find(const std::vector<ObjectModel>& cat, const std::string& name) {
@@ -59,9 +60,14 @@ int objects(const Options& o) {
   const Table table;
   std::uint64_t salt = 0;
   int n = 0;
+  std::mt19937_64 rng(o.camera_seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
   for (const ObjectModel& m : cat)
     for (const Pose& p : resting_poses(m)) {
-      Camera cam = side_camera({0, 0, 0.04}, 1.1, 40 * kPi / 180);
+      // A second set (--camera-seed): 0.6-1.0 m away, 25-50 degrees above the table.
+      const double distance = o.camera_seed ? 0.6 + 0.4 * u(rng) : 1.1;
+      const double elevation_deg = o.camera_seed ? 25 + 25 * u(rng) : 40;
+      Camera cam = side_camera({0, 0, 0.04}, distance, elevation_deg * kPi / 180);
       const std::vector<Placed> placed = {{&m, p.T_world_object, p.name}};
       const Sensor sensor = sensor_of(o, ++salt);
       const Cloud full = render_scene(cam, placed, table, sensor);
@@ -191,6 +197,9 @@ int main(int argc, char** argv) {
   CLI::App* sc = app.add_subcommand("scenes", "Clear-the-table scenes and the 10-object scene");
   CLI::App* ds = app.add_subcommand("dataset", "Isolated objects without table, OUT/<name>/<n>/cloud.pcd");
   add(obj), add(sc), add(ds);
+  obj->add_option("--camera-seed", o.camera_seed,
+                  "Not 0: each camera 0.6-1.0 m away and 25-50 degrees above the table, drawn from this seed "
+                  "(a second set, to check that a method is not tuned to the bundled poses)");
   ds->add_option("--count", o.count, "Clouds to render")->check(CLI::Range(1, 1000000));
   CLI11_PARSE(app, argc, argv);
   try {

@@ -41,16 +41,25 @@ Vec3 mirror(const Vec3& p, const Vec3& n, float offset) {
   return p - 2.0f * (n.dot(p) + offset) * n;
 }
 
-// Share of (a sample of) the mirrored points that the view contradicts.
+// Share of (a sample of) the mirrored points that the view contradicts; the
+// count stops once the share exceeds `stop` (the caller's best so far: the
+// result then only needs to be worse than it).
 double contradiction(const std::vector<Vec3>& sample, const Vec3& n, float offset, const ViewDepth& view,
-                     float tolerance) {
+                     float tolerance, double stop) {
+  if (sample.empty()) return 1.0;
+  const double size = double(sample.size());
+  // In whole points: a share is a count over size, and a count above the best one's is worse.
+  const double most = std::round(std::min(stop, 1.0) * size);
   std::size_t bad = 0;
   for (const Vec3& p : sample) {
     const Vec3 q = mirror(p, n, offset);
     const float z = view.nearest_z(q);
-    if (z < 0 || z > q.z() + tolerance) ++bad;  // nothing measured there, or measured behind it: seen through
+    if (z < 0 || z > q.z() + tolerance) {  // nothing measured there, or measured behind it: seen through
+      ++bad;
+      if (double(bad) > most) break;
+    }
   }
-  return sample.empty() ? 1.0 : double(bad) / double(sample.size());
+  return double(bad) / size;
 }
 
 }  // namespace
@@ -72,6 +81,12 @@ Completion complete_by_symmetry(const std::vector<Vec3>& pts, const Vec3& c, con
   for (std::size_t i = 0; i < pts.size(); i += stride) sample.push_back(pts[i]);
 
   const float tol = float(s.tolerance_m);
+  // The plane lies within the object's visible depth: an object is not deeper
+  // than twice what the camera sees of it along the view (its top or side
+  // shows that much), however well clutter behind it hides a mirrored copy.
+  float near = std::numeric_limits<float>::max(), far = -near;
+  for (const Vec3& p : pts) near = std::min(near, p.dot(h0)), far = std::max(far, p.dot(h0));
+  const double max_offset = std::min(s.max_offset_m, double(far - near));
   // Too near the camera, the mirrored top and back stick out in front of the
   // object; too far, the mirrored front floats where the camera saw the table.
   // The plausible plane lies between: the least contradicted (angle, offset), on
@@ -81,17 +96,17 @@ Completion complete_by_symmetry(const std::vector<Vec3>& pts, const Vec3& c, con
   for (int k = -steps; k <= steps; ++k) {
     const double a = k * s.angle_step_rad;
     const Vec3 n = (float(std::cos(a)) * h0 + float(std::sin(a)) * side).normalized();
-    auto cost = [&](double t) { return contradiction(sample, n, -(n.dot(c) + float(t)), view, tol); };
     double angle_best = 2.0, angle_t = 0;
+    auto cost = [&](double t) { return contradiction(sample, n, -(n.dot(c) + float(t)), view, tol, angle_best); };
     const double coarse = 0.01;
-    for (double t = 0; t <= s.max_offset_m + 1e-9; t += coarse) {
+    for (double t = 0; t <= max_offset + 1e-9; t += coarse) {
       const double v = cost(t);
-      if (v < angle_best) angle_best = v, angle_t = t;
+      if (v <= angle_best) angle_best = v, angle_t = t;
     }
     const double around = angle_t;
-    for (double t = std::max(0.0, around - coarse); t <= around + coarse + 1e-9; t += 0.002) {
+    for (double t = std::max(0.0, around - coarse); t <= std::min(max_offset, around + coarse) + 1e-9; t += 0.002) {
       const double v = cost(t);
-      if (v < angle_best) angle_best = v, angle_t = t;
+      if (v <= angle_best) angle_best = v, angle_t = t;
     }
     // A tie goes to the plane nearest the view direction (k = 0 first, then +-1, ...).
     const double penalised = angle_best + 0.002 * std::abs(k);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace geograsp {
@@ -130,6 +131,18 @@ HandPose hand_pose(const std::array<Vec3, 2>& contacts, const Vec3& axis, const 
     }
   }
   return out;
+}
+
+double palm_height_m(const HandPose& pose, const Plane& table, const HandSettings& s) {
+  const Vector3d centre(s.palm_box_centre_m[0], s.palm_box_centre_m[1], s.palm_box_centre_m[2]);
+  const Vector3d size(s.palm_box_size_m[0], s.palm_box_size_m[1], s.palm_box_size_m[2]);
+  double lowest = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 8; ++k) {
+    const Vector3d corner(k & 1 ? 0.5 : -0.5, k & 2 ? 0.5 : -0.5, k & 4 ? 0.5 : -0.5);
+    const Vector3d p = pose.T_camera_palm * (centre + size.cwiseProduct(corner));
+    lowest = std::min(lowest, double(table.signed_distance(p.cast<float>())));
+  }
+  return lowest;
 }
 
 }  // namespace geograsp

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "geograsp/centre_line.hpp"
 #include "geograsp/clusters.hpp"
 #include "geograsp/crop.hpp"
 #include "geograsp/outliers.hpp"
@@ -55,6 +56,34 @@ Grasp make_grasp(const Candidate& a, const Candidate& b, const PairScore& score,
   return g;
 }
 
+CentreLineSettings line_settings(const GraspSettings& s, const SceneView& scene) {
+  CentreLineSettings l;
+  l.directions = s.line_directions;
+  l.normal_window_m = s.line_normal_window_m;
+  l.max_tilt_rad = s.line_max_tilt_rad;
+  l.width_weight_rad_per_m = s.line_width_weight_rad_per_m;
+  l.max_width_m = s.max_amplitude_m;
+  l.tip_radius_m = scene.tip_radius_m;
+  return l;
+}
+
+// The line's contacts as a grasp: normals turned towards the camera like the
+// paper's, and equation (1) with the hull's terms (the contacts lie on gamma,
+// on flat hull faces: d = 0, curvature 0).
+Grasp line_grasp(const CentreLine& line, const Plane& gamma, const GraspSettings& s) {
+  Grasp g;
+  g.contacts = line.contacts;
+  g.width_m = double((line.contacts[1] - line.contacts[0]).norm());
+  const Eigen::Vector3d w = line.direction.cast<double>().normalized();
+  std::array<double, 2> cos_alpha{};
+  for (int i = 0; i < 2; ++i) {
+    g.normals[i] = line.normals[i].dot(line.contacts[i]) > 0 ? Vec3(-line.normals[i]) : line.normals[i];
+    cos_alpha[i] = std::abs(w.dot(g.normals[i].cast<double>()));
+  }
+  g.score = score({0, 0}, {0, 0}, cos_alpha, std::abs(w.dot(gamma.normal.cast<double>())), s.w1, s.w2);
+  return g;
+}
+
 }  // namespace
 
 const char* to_string(ObjectStatus s) {
@@ -93,7 +122,8 @@ ObjectResult grasp_object(const std::vector<Vec3>& raw, const Vec3& table_normal
   o.distance_to_camera_m = double(o.axis.centroid.norm());  // of the points as seen
   // Ours (grasp.method = completed): the hidden side mirrored from the visible one.
   const bool completed = s.method == "completed";
-  if (completed && scene.view) {
+  // Only above a table the view can rule planes out and "vertical" means anything.
+  if (completed && scene.view && scene.table) {
     const SymmetrySettings mirror{s.mirror_max_angle_rad, s.mirror_angle_step_rad, s.mirror_max_offset_m,
                                   s.mirror_tolerance_m, s.mirror_max_violations};
     Completion c = complete_by_symmetry(pts, o.axis.centroid, table_normal, *scene.view, mirror);
@@ -102,12 +132,9 @@ ObjectResult grasp_object(const std::vector<Vec3>& raw, const Vec3& table_normal
     if (c.mirrored) o.axis = object_axis(pts, table_normal);
     // The object stands on the table: its centre is half way up (the view sees
     // its top, not its bottom).
-    if (scene.table) {
-      float top = 0;
-      for (const Vec3& p : pts) top = std::max(top, scene.table->signed_distance(p));
-      const Vec3& n = scene.table->normal;
-      o.axis.centroid -= (scene.table->signed_distance(o.axis.centroid) - 0.5f * top) * n;
-    }
+    float top = 0;
+    for (const Vec3& p : pts) top = std::max(top, scene.table->signed_distance(p));
+    o.axis.centroid -= (scene.table->signed_distance(o.axis.centroid) - 0.5f * top) * scene.table->normal;
   }
   if (o.axis.degenerate) return finish(ObjectStatus::degenerate, "all points coincide");
   const Plane gamma = cutting_plane(o.axis.centroid, o.axis.axis);
@@ -119,13 +146,20 @@ ObjectResult grasp_object(const std::vector<Vec3>& raw, const Vec3& table_normal
 
   // 5. The geometric rules give the initial points p1, p2.
   o.initial = initial_points(pts, cut, o.axis.axis, table_normal, float(s.top_view_cos));
-  if (completed && o.initial.rule == GraspRule::lying_along_x) {
-    // Across the lying object parallel to the table, not along the tilted optical axis.
-    const Vec3 across = table_normal.cross(o.axis.axis);
-    if (across.norm() > 1e-3f) {
-      o.initial.direction = across.normalized();
-      take_extremes(pts, cut, o.initial);
+  if (completed && scene.table) {
+    // 5-9, ours: the most antipodal line through the centre of the completed
+    // cross-section (centre_line.hpp); its contacts are the grasp.
+    const CentreLine line =
+        best_centre_line(pts, cut, o.axis.centroid, o.axis.axis, o.initial.direction, scene.table, line_settings(s, scene));
+    if (line.found) {
+      o.has_initial = true;
+      o.initial.direction = line.direction;
+      o.initial_points = line.contacts;
+      o.object_width_m = double((line.contacts[1] - line.contacts[0]).norm());
+      o.grasps.push_back(line_grasp(line, gamma, s));
+      return finish(ObjectStatus::ok, "");
     }
+    // No line fits the hand above the table: the paper's stages, with the completed method's filters.
   }
   o.has_initial = true;
   const Vec3 p1 = pts[o.initial.first], p2 = pts[o.initial.second];
@@ -147,7 +181,7 @@ ObjectResult grasp_object(const std::vector<Vec3>& raw, const Vec3& table_normal
   options.w1 = s.w1, options.w2 = s.w2, options.max_amplitude_m = s.max_amplitude_m;
   options.top_k = std::size_t(s.top_k);
   options.original_filters = s.original_filters || s.method == "original";
-  if (completed) {
+  if (completed && scene.table) {
     options.closure_max_angle_rad = std::atan(s.closure_mu);
     options.centre_max_distance_m = s.centre_max_distance_m;
     options.table = scene.table;
@@ -242,6 +276,7 @@ SceneResult compute_grasps(const Cloud& cloud, const CameraFrame& frame, const S
     view = ViewDepth(pts, float(s.grasp.view_cell_rad));
     scene.view = &view;
     if (out.table.found) scene.table = out.table.plane;
+    scene.tip_radius_m = s.hand.tip_radius_m;
   }
   out.objects.resize(clusters.size());
   // Threads to spare beyond one per object go into each object's outlier filter.
@@ -273,7 +308,18 @@ SceneResult compute_grasps(const Cloud& cloud, const CameraFrame& frame, const S
       for (Grasp& g : o.grasps) grasps.emplace_back(&o, &g);
     detail::parallel_for(grasps.size(), int(s.compute.threads), [&](std::size_t i) {
       Grasp& g = *grasps[i].second;
-      const HandPose& h = g.hand.emplace(hand_pose(g.contacts, grasps[i].first->axis.axis, out.table_normal, s.hand));
+      const Vec3& axis = grasps[i].first->axis.axis;
+      if (s.grasp.method == "completed" && out.table.found) {
+        // Ours: the thumb on the contact that keeps the palm higher above the table.
+        const HandPose as_found = hand_pose(g.contacts, axis, out.table_normal, s.hand);
+        const HandPose swapped = hand_pose({g.contacts[1], g.contacts[0]}, axis, out.table_normal, s.hand);
+        if (palm_height_m(swapped, out.table.plane, s.hand) > palm_height_m(as_found, out.table.plane, s.hand) + 1e-6) {
+          std::swap(g.contacts[0], g.contacts[1]);
+          std::swap(g.normals[0], g.normals[1]);
+          std::swap(g.curvatures[0], g.curvatures[1]);
+        }
+      }
+      const HandPose& h = g.hand.emplace(hand_pose(g.contacts, axis, out.table_normal, s.hand));
       if (!s.arm.enabled) return;
       g.arm = plan_arm(arm,
                        {T_base_camera * h.T_camera_pregrasp * T_palm_flange, T_base_camera * h.T_camera_palm * T_palm_flange,

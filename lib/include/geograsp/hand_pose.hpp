@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "geograsp/cloud.hpp"
+#include "geograsp/geometry.hpp"
 #include "geograsp/settings.hpp"
 
 namespace geograsp {
@@ -29,6 +30,9 @@ struct HandPose {
 /// grasp centre, n the table normal (towards the camera).
 HandPose hand_pose(const std::array<Vec3, 2>& contacts, const Vec3& axis, const Vec3& table_normal,
                    const HandSettings& hand);
+
+/// Height above `table` of the palm box's lowest corner (hand.palm_box_*) at T_camera_palm.
+double palm_height_m(const HandPose& pose, const Plane& table, const HandSettings& hand);
 
 /// Where the Allegro's grasp centre sits in the palm frame for a tip-centre
 /// width w (the calibration table in the README), right hand.

@@ -94,6 +94,7 @@ SceneResult compute_grasps(const Cloud& cloud, const CameraFrame& frame, const S
 struct SceneView {
   const ViewDepth* view = nullptr;
   std::optional<Plane> table;
+  double tip_radius_m = 0.012;  ///< hand.tip_radius_m: the fingertips that must stay above the table
 };
 
 /// Stages 4-9 on one object's points (camera frame). threads > 1 shares the

@@ -57,8 +57,9 @@ struct ClusterSettings {
 /// Stages 4-9: one object.
 struct GraspSettings {
   /// paper: the paper's method as published; original: with the original code's extra filters;
-  /// completed: the hidden side completed from symmetry, pairs kept only in force closure (README).
-  std::string method = "paper";
+  /// completed (the default): the hidden side completed from symmetry, the grasp the most antipodal
+  /// line through the centre (centre_line.hpp; README).
+  std::string method = "completed";
   std::int64_t outlier_neighbours = 50;  ///< statistical outlier removal: k
   double outlier_stddev = 1.0;           ///< statistical outlier removal: std-dev multiplier
   std::int64_t min_object_points = 10;   ///< fewer after filtering: too_few_points
@@ -74,7 +75,7 @@ struct GraspSettings {
   double w2 = 1.0;
   std::int64_t top_k = 1;
   bool original_filters = false;  ///< the original code's extra candidate filters (not in the paper)
-  // grasp.method = completed:
+  // grasp.method = completed (the first three: the paper's stages' filters when no line fits):
   double closure_mu = 0.3;               ///< pairs whose estimated normals are within atan(this) of the line
   double centre_max_distance_m = 0.015;  ///< ... and whose line passes this near the completed centroid
   double min_contact_height_m = 0.02;    ///< ... and whose contacts are this high above the table
@@ -84,6 +85,10 @@ struct GraspSettings {
   double mirror_tolerance_m = 0.01;
   double mirror_max_violations = 0.10;
   double view_cell_rad = 0.003;
+  std::int64_t line_directions = 18;  ///< lines through the centre searched over 180 degrees
+  double line_normal_window_m = 0.02;  ///< hull edges this near a contact give its normal
+  double line_max_tilt_rad = 0.175;    ///< lines at most this steep to the table
+  double line_width_weight_rad_per_m = 1.0;  ///< cost = worst closure angle + this x width
 };
 
 /// Hand pose (paper, "Estimation of hand pose"). A profile (hand.profile) sets
@@ -276,20 +281,24 @@ void for_each_param(S& s, F&& f) {
   f("grasp.top_k", s.grasp.top_k, ParamSpec{"", "Grasps kept per object, best first.", 1, 10000});
   f("grasp.method", s.grasp.method,
     ParamSpec{"",
-              "paper: the published method; original: with the original code's filters (as "
-              "grasp.original_filters); completed: ours, the hidden side completed by symmetry, then the paper's "
-              "stages on the completed object, keeping pairs in force closure (README, \"Grasps that hold\").",
+              "completed (the default, ours): the hidden side completed by symmetry, the grasp the most antipodal "
+              "line through the completed centre in the cutting plane (README, \"Bundled object set\"); paper: the "
+              "published method; original: with the original code's filters (as grasp.original_filters).",
               -kInf,
               kInf,
               false,
               {"paper", "original", "completed"}});
   f("grasp.closure_mu", s.grasp.closure_mu,
-    ParamSpec{"", "completed: keep pairs whose estimated normals lie within atan(this) of the contact line.", 0, 10,
+    ParamSpec{"", "completed, when no line through the centre fits (the paper's stages then run): keep pairs whose "
+                  "estimated normals lie within atan(this) of the contact line.",
+              0, 10,
               true});
   f("grasp.centre_max_distance_m", s.grasp.centre_max_distance_m,
-    ParamSpec{"m", "completed: keep pairs whose line passes this near the completed object's centroid.", 0, 1, true});
+    ParamSpec{"m", "completed, when no line fits: keep pairs whose line passes this near the completed object's "
+                   "centroid.",
+              0, 1, true});
   f("grasp.min_contact_height_m", s.grasp.min_contact_height_m,
-    ParamSpec{"m", "completed: keep pairs whose contacts are at least this high above the table (fingertips clear).",
+    ParamSpec{"m", "completed, when no line fits: keep pairs whose contacts are at least this high above the table.",
               0, 1});
   f("grasp.mirror_max_angle_rad", s.grasp.mirror_max_angle_rad,
     ParamSpec{"rad", "completed: mirror-plane normals searched within this of the horizontal view direction.", 0,
@@ -307,6 +316,19 @@ void for_each_param(S& s, F&& f) {
     ParamSpec{"rad", "completed: cell of the image-plane depth grid the view test uses (about 2 pixels of a "
                      "640x480 camera).",
               0.0005, 0.1, true});
+  f("grasp.line_directions", s.grasp.line_directions,
+    ParamSpec{"", "completed: lines through the centre searched for p1, p2 over 180 degrees of the cutting plane.",
+              1, 360});
+  f("grasp.line_normal_window_m", s.grasp.line_normal_window_m,
+    ParamSpec{"m", "completed: the cross-section hull's edges this near a contact, along its perimeter, average "
+                   "into the contact's normal.",
+              0.0005, 0.1, true});
+  f("grasp.line_max_tilt_rad", s.grasp.line_max_tilt_rad,
+    ParamSpec{"rad", "completed: lines through the centre at most this steep to the table.", 0, 1.5708});
+  f("grasp.line_width_weight_rad_per_m", s.grasp.line_width_weight_rad_per_m,
+    ParamSpec{"rad/m", "completed: a line's cost is its larger closure angle plus this x its width (of two "
+                       "equally antipodal lines, the narrower wins).",
+              0, 100});
   f("grasp.original_filters", s.grasp.original_filters,
     ParamSpec{"",
               "Apply the original implementation's filters, which the paper does not describe: candidates no "
