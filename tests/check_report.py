@@ -77,7 +77,7 @@ def main():
         assert checker.cards == records == 7, (checker.cards, records)
         assert checker.images == 5, checker.images  # the first 6 inputs (render.report_thumbnails) hold the broken one
         for needle in ("Time per object against its size", "Best rank per object", "Distance to the reference",
-                       "broken.pcd", "error: ", "(all)"):
+                       "Success against the friction coefficient", "broken.pcd", "error: ", "(all)"):
             assert needle in text, "the report lacks %r" % needle
         print("report: well formed, self-contained, %d clouds, %d thumbnails" % (checker.cards, checker.images))
 

@@ -65,6 +65,14 @@ class Plot {
     svg_ << "<circle cx=\"" << X(x) << "\" cy=\"" << Y(y) << "\" r=\"2.5\" fill=\"" << colour
          << "\" fill-opacity=\"0.7\"/>";
   }
+  void segment(double xa, double ya, double xb, double yb, const char* colour) {
+    svg_ << "<line x1=\"" << X(xa) << "\" y1=\"" << Y(ya) << "\" x2=\"" << X(xb) << "\" y2=\"" << Y(yb)
+         << "\" stroke=\"" << colour << "\" stroke-width=\"2\"/>";
+  }
+  void label(double x, double y, const std::string& text, const char* colour) {
+    svg_ << "<text x=\"" << X(x) << "\" y=\"" << Y(y) << "\" font-size=\"12\" fill=\"" << colour << "\">"
+         << escape(text) << "</text>";
+  }
   void bar(double xa, double xb, double y, const char* colour) {
     svg_ << "<rect x=\"" << X(xa) << "\" y=\"" << Y(y) << "\" width=\"" << std::max(0.0, X(xb) - X(xa) - 1)
          << "\" height=\"" << Y(y0_) - Y(y) << "\" fill=\"" << colour << "\"/>";
@@ -93,6 +101,29 @@ std::string histogram(const std::string& title, const std::string& x_label, cons
   for (double v : values) ++count[std::size_t(std::min(bins - 1, int((v - lo) / (hi - lo) * bins)))];
   Plot plot(title, x_label, "count", lo, hi, 0, *std::max_element(count.begin(), count.end()));
   for (int b = 0; b < bins; ++b) plot.bar(lo + (hi - lo) * b / bins, lo + (hi - lo) * (b + 1) / bins, count[b], colour);
+  return plot.done();
+}
+
+// The truth block's success-versus-mu curves: overall and per group of the paper's Table 1.
+std::string mu_curves(const json& truth) {
+  Plot plot("Success against the friction coefficient (closing the hand on the true shape)", "mu", "success rate",
+            0.1, 1.2, 0, 1);
+  const std::vector<std::pair<std::string, const char*>> lines = {
+      {"all", "#222222"}, {"basic", "#1f77b4"}, {"complex", "#d62728"}, {"ycb", "#2ca02c"}};
+  double legend_y = 0.35;
+  for (const auto& [name, colour] : lines) {
+    const json& block = name == "all" ? truth : truth.value("by_group", json::object()).value(name, json());
+    if (!block.is_object() || !block.contains("success_vs_mu")) continue;
+    const json& curve = block["success_vs_mu"];
+    for (std::size_t i = 0; i < curve.size(); ++i) {
+      const double mu = curve[i]["mu"].get<double>(), rate = curve[i]["success_rate"].get<double>();
+      plot.dot(mu, rate, colour);
+      if (i > 0) plot.segment(curve[i - 1]["mu"].get<double>(), curve[i - 1]["success_rate"].get<double>(), mu, rate,
+                              colour);
+    }
+    plot.label(0.95, legend_y, name + " (" + std::to_string(block.value("objects", 0)) + ")", colour);
+    legend_y -= 0.08;
+  }
   return plot.done();
 }
 
@@ -182,6 +213,8 @@ std::string report_html(const json& summary, const std::vector<json>& records,
   } else {
     h << "<p>No per-object timings (output.timings was off).</p>\n";
   }
+  if (summary.contains("truth") && summary["truth"].is_object() && summary["truth"].contains("success_vs_mu"))
+    h << mu_curves(summary["truth"]);
   h << histogram("Best rank per object", "rank (equation 1)", ranks, "#ff7f0e");
   h << histogram("Distance to the reference grasp", "mean contact distance (mm)", distances_mm, "#2ca02c");
   h << "<h2>Clouds</h2>\n<div class=\"cards\">\n";

@@ -118,23 +118,21 @@ CentreLine best_centre_line(const std::vector<Vec3>& pts, const std::vector<std:
   }
   const float window = float(s.normal_window_m);
   const double tip = s.tip_radius_m, reach = 0.5 * s.max_width_m + s.tip_radius_m;
-  double best_cost = std::numeric_limits<double>::infinity();
+  double best_cost = std::numeric_limits<double>::infinity(), narrowest = 0;
   for (std::int64_t k = 0; k < s.directions; ++k) {
     const double a = M_PI * double(k) / double(s.directions);
     const P2 d2(float(std::cos(a)), float(std::sin(a)));
+    const Vec3 d = d2.x() * e1 + d2.y() * e2;
+    const double tilt = table ? std::abs(double(table->normal.dot(d))) : 0.0;
+    if (tilt > std::sin(s.max_tilt_rad)) continue;  // too steep
     const Hit hi = leave(hull, d2, window), lo = leave(hull, -d2, window);
     if (!hi.found || !lo.found) continue;
     const double width = double(hi.t + lo.t);
+    if (narrowest == 0 || width < narrowest) narrowest = width;
     if (width > s.max_width_m) continue;
-    const Vec3 d = d2.x() * e1 + d2.y() * e2;
     const Vec3 p1 = centre - lo.t * d, p2 = centre + hi.t * d;
-    if (table) {
-      // Not steep, and fingertips that open fully and close along the line stay above the table.
-      const Vec3 mid = 0.5f * (p1 + p2);
-      if (std::abs(double(table->normal.dot(d))) > std::sin(s.max_tilt_rad) ||
-          double(table->signed_distance(mid)) - reach * std::abs(double(table->normal.dot(d))) < tip)
-        continue;
-    }
+    // Fingertips that open fully and close along the line stay above the table.
+    if (table && double(table->signed_distance(0.5f * (p1 + p2))) - reach * tilt < tip) continue;
     const double worst =
         std::acos(std::clamp(double(std::min(hi.normal.dot(d2), lo.normal.dot(-d2))), -1.0, 1.0));
     const double cost = worst + s.width_weight_rad_per_m * width;
@@ -146,6 +144,7 @@ CentreLine best_centre_line(const std::vector<Vec3>& pts, const std::vector<std:
     best.normals = {lo.normal.x() * e1 + lo.normal.y() * e2, hi.normal.x() * e1 + hi.normal.y() * e2};
     best.worst_angle_rad = worst;
   }
+  best.narrowest_m = narrowest;
   return best;
 }
 

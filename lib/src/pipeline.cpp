@@ -145,6 +145,7 @@ ObjectResult grasp_object(const std::vector<Vec3>& raw, const Vec3& table_normal
                   "no point within " + fmt_m(s.cutting_plane_distance_m) + " of the cutting plane");
 
   // 5. The geometric rules give the initial points p1, p2.
+  std::string no_line;  // completed: why no line through the centre was kept
   o.initial = initial_points(pts, cut, o.axis.axis, table_normal, float(s.top_view_cos));
   if (completed && scene.table) {
     // 5-9, ours: the most antipodal line through the centre of the completed
@@ -160,6 +161,9 @@ ObjectResult grasp_object(const std::vector<Vec3>& raw, const Vec3& table_normal
       return finish(ObjectStatus::ok, "");
     }
     // No line fits the hand above the table: the paper's stages, with the completed method's filters.
+    if (line.narrowest_m > s.max_amplitude_m)
+      no_line = "every line through the centre is wider than " + fmt_m(s.max_amplitude_m) + " (narrowest " +
+                fmt_m(line.narrowest_m) + "); ";
   }
   o.has_initial = true;
   const Vec3 p1 = pts[o.initial.first], p2 = pts[o.initial.second];
@@ -194,7 +198,7 @@ ObjectResult grasp_object(const std::vector<Vec3>& raw, const Vec3& table_normal
   for (const RankedPair& p : ranking.best) o.grasps.push_back(make_grasp(q1[p.first], q2[p.second], p.score, false));
   if (!o.grasps.empty()) return finish(ObjectStatus::ok, "");
   if (ranking.too_wide > 0 && ranking.evaluated == 0)
-    return finish(ObjectStatus::too_wide, "all " + std::to_string(ranking.too_wide) + " pairs are wider than " +
+    return finish(ObjectStatus::too_wide, no_line + "all " + std::to_string(ranking.too_wide) + " pairs are wider than " +
                                               fmt_m(s.max_amplitude_m) + " (narrowest " + fmt_m(ranking.narrowest_m) +
                                               ")");
 

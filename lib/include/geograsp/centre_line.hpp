@@ -39,6 +39,7 @@ struct CentreLine {
   std::array<Vec3, 2> contacts{Vec3::Zero(), Vec3::Zero()};  ///< on the line, at the cross-section's extent along it
   std::array<Vec3, 2> normals{Vec3::Zero(), Vec3::Zero()};   ///< outward unit normals of the cross-section's hull there
   double worst_angle_rad = 0;              ///< the larger angle between the line and a normal
+  double narrowest_m = 0;                  ///< the narrowest line not too steep, kept or not (0: none)
 };
 
 /// The most antipodal line through `centre` inside the cutting plane (normal
