@@ -29,13 +29,23 @@ add_library(geograsp
   src/json_output.cpp
   src/batch.cpp
 )
-target_include_directories(geograsp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+add_library(geograsp::geograsp ALIAS geograsp)
+target_include_directories(geograsp PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+                                    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(geograsp PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE liblzf::liblzf)
+# Position independent: the static library can go into a shared object (a Python module, a ROS nodelet).
+set_target_properties(geograsp PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_options(geograsp PRIVATE -Wall -Wextra -Wpedantic)
 # -fno-math-errno: sqrt becomes one instruction the compiler can vectorize (the
 # outlier filter's distance sums); nothing reads errno. -ffp-contract=off: no
 # fused multiply-adds, so results do not depend on the target's instructions.
 target_compile_options(geograsp PRIVATE -fno-math-errno -ffp-contract=off)
+
+# The rest serves the apps and the tests only.
+if(NOT (GEOGRASP_BUILD_APPS OR GEOGRASP_BUILD_TESTS OR GEOGRASP_FUZZ))
+  return()
+endif()
 
 # Virtual depth camera over simple shapes: clouds with a known answer for the
 # tests (and the bundled object set).

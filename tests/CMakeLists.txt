@@ -57,3 +57,7 @@ endif()
 add_test(NAME report_html
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_report.py $<TARGET_FILE:geograsp-cli> ${PROJECT_SOURCE_DIR}
           ${GEOGRASP_CHROMIUM})
+
+# The installed package (a separate library-only build: about a minute).
+add_test(NAME install_package
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_install.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:geograsp-cli>)

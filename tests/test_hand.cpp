@@ -6,6 +6,7 @@
 #include "geograsp/hand_pose.hpp"
 #include "geograsp/json.hpp"
 #include "geograsp/profiles.hpp"
+#include "geograsp/errors.hpp"
 #include "helpers.hpp"
 
 using namespace geograsp;
@@ -129,6 +130,15 @@ TEST_CASE("hand profiles: the shipped files are the built-in presets", "[hand][c
   CHECK(s.hand.tool_offset_m == 0.1034);
   CHECK_THROWS_WITH(apply_override(s, "hand.profile=shadow-hand"), Catch::Contains("allegro-left"));
   CHECK_THROWS_WITH(apply_override(s, "hand.fingers=3"), Catch::Contains("parallel"));
+  // Naming a profile in C++ does not apply it: compute_grasps says so instead of using the Allegro's geometry.
+  Settings named;
+  named.hand.profile = "franka-hand";
+  CHECK_THROWS_WITH(validate(named), Catch::Contains("apply_override(settings, \"hand.profile=franka-hand\")"));
+  CHECK_THROWS_AS(compute_grasps(Cloud{}, CameraFrame{}, named), ConfigError);
+  named.hand.profile = "allegro-right";
+  CHECK_THROWS_WITH(validate(named), Catch::Contains("were not applied"));
+  CHECK_NOTHROW(validate(with_profile("allegro-right")));
+  CHECK_NOTHROW(validate(with_profile("franka-hand")));
 }
 
 namespace {

@@ -230,6 +230,22 @@ void validate(const Settings& s) {
   rigid(T, "input.T_zup_camera");
   rigid(s.hand.T_flange_palm, "hand.T_flange_palm");
   rigid(s.arm.T_base_camera, "arm.T_base_camera");
+  // A profile named in C++ (settings.hand.profile = "franka-hand") is only a name: the values it stands
+  // for arrive through apply_override / apply_config. Caught when the hand's kind or side tells it (a
+  // profile file applied with -c keeps the default name, and is not this case).
+  {
+    const auto names = hand_profile_names();
+    if (s.hand.profile != HandSettings{}.profile &&
+        std::find(names.begin(), names.end(), s.hand.profile) != names.end()) {
+      const json hand = hand_profile(s.hand.profile).value("hand", json::object());
+      const std::string kind = hand.value("kind", s.hand.kind);
+      const bool left = hand.value("left", s.hand.left);
+      if (kind != s.hand.kind || left != s.hand.left)
+        fail("hand.profile is " + s.hand.profile + " but hand.kind is " + s.hand.kind + " and hand.left " +
+             (s.hand.left ? "true" : "false") + ": the profile's values were not applied; select it with "
+             "apply_override(settings, \"hand.profile=" + s.hand.profile + "\") or --hand " + s.hand.profile);
+    }
+  }
   if (s.hand.kind == "parallel" && s.hand.fingers != 2) fail("hand.fingers must be 2 for a parallel gripper");
   if (s.hand.kind == "allegro" && s.hand.fingers == 2) fail("hand.fingers must be 3 or 4 for an allegro hand");
   for (double d : s.arm.link_lengths_m)

@@ -7,6 +7,7 @@
 
 #include "geograsp/centre_line.hpp"
 #include "geograsp/clusters.hpp"
+#include "geograsp/config.hpp"
 #include "geograsp/crop.hpp"
 #include "geograsp/outliers.hpp"
 #include "geograsp/surface.hpp"
@@ -217,6 +218,7 @@ ObjectResult grasp_object(const std::vector<Vec3>& raw, const Vec3& table_normal
 }
 
 SceneResult compute_grasps(const Cloud& cloud, const CameraFrame& frame, const Settings& s) {
+  validate(s);  // settings edited in C++ are checked like a file's
   const auto t_total = Clock::now();
   SceneResult out;
   out.frame = frame;
