@@ -187,6 +187,27 @@ void write_report(const std::string& path, const json& summary, std::vector<json
   geograsp::write_output(path, report_html(summary, records, thumbnails));
 }
 
+// Why a cloud's record has no grasp, in one line: no object (and the scene's
+// warnings: no table, nothing in the crop box, ...), or every object's status.
+std::string why_no_grasp(const json& rec) {
+  std::string warnings;
+  for (const json& w : rec.value("warnings", json::array()))
+    if (w.is_string()) warnings += (warnings.empty() ? "" : "; ") + w.get<std::string>();
+  const json& objects = rec.value("objects", json::array());
+  if (objects.empty()) return "no object found" + (warnings.empty() ? std::string() : " (" + warnings + ")");
+  std::map<std::string, std::size_t> statuses;
+  std::string first;
+  for (const json& o : objects) {
+    ++statuses[o.value("status", std::string("?"))];
+    if (first.empty()) first = o.value("message", std::string());
+  }
+  std::string text = std::to_string(objects.size()) + (objects.size() == 1 ? " object" : " objects") + ", none with a grasp:";
+  for (const auto& [status, n] : statuses) text += " " + std::to_string(n) + " " + status;
+  if (!first.empty()) text += " (" + first + ")";
+  if (!warnings.empty()) text += "; " + warnings;
+  return text;
+}
+
 void finish_summary(const json& summary, const std::string& path, bool quiet) {
   if (!path.empty()) geograsp::write_output(path, pretty(summary));
   if (!quiet) std::fprintf(stderr, "%s", summary_table(summary).c_str());
@@ -269,6 +290,7 @@ int run_batch(const BatchOptions& opt) {
   Progress progress(todo.size(), opt.quiet);
   std::mutex mutex;  // guards out, summary, progress and the counters
   std::size_t done = 0, failed = 0, no_grasp = 0;
+  std::vector<std::pair<std::size_t, std::string>> without_grasp;  // (input index, path: why), for exit 3
   bool write_failed = false;
   std::atomic<std::size_t> next{0};
   auto worker = [&] {
@@ -313,7 +335,10 @@ int run_batch(const BatchOptions& opt) {
       if (!run.thumbnail_png.empty()) thumbnails[todo[k]] = std::move(run.thumbnail_png);
       ++done;
       failed += run.failed;
-      no_grasp += !run.failed && !run.has_grasp;
+      if (!run.failed && !run.has_grasp) {
+        ++no_grasp;
+        without_grasp.emplace_back(todo[k], in.path + ": " + why_no_grasp(rec));
+      }
       if (run.failed) {
         progress.clear();
         spdlog::error("{}", run.error);
@@ -351,6 +376,22 @@ int run_batch(const BatchOptions& opt) {
   }
   if (failed) spdlog::error("{} of {} inputs failed", failed, todo.size());
   if (failed) return kExitInput;
+  if (no_grasp) {
+    // Exit 3 says which clouds and why, in input order (threads finish in any order).
+    std::sort(without_grasp.begin(), without_grasp.end());
+    if (opt.quiet) {
+      spdlog::error("{} of {} clouds have no object with a grasp (exit status 3); without -q the list says which "
+                    "and why",
+                    no_grasp, todo.size());
+    } else {
+      spdlog::warn("{} of {} clouds have no object with a grasp (exit status 3):", no_grasp, todo.size());
+      const std::size_t shown = std::min<std::size_t>(without_grasp.size(), 20);
+      for (std::size_t i = 0; i < shown; ++i) spdlog::warn("  {}", without_grasp[i].second);
+      if (shown < without_grasp.size())
+        spdlog::warn("  ... and {} more: the records in {} have each one's statuses and warnings",
+                     without_grasp.size() - shown, opt.output);
+    }
+  }
   return no_grasp ? kExitNoGrasp : kExitOk;
 }
 
