@@ -382,6 +382,56 @@ TEST_CASE("cli batch: killed at random moments, then resumed", "[batch][cli][sig
   CHECK(interrupted >= 3);  // most signals land while the batch runs
 }
 
+// Issue 19: a second Ctrl-C stops the batch at once (the first lets the clouds in
+// flight finish); the lines written stay whole and --resume completes the run.
+TEST_CASE("cli batch: a second signal stops at once, between two lines", "[batch][cli][signals]") {
+  test::TempDir box;
+  fs::create_directories(box.file("ds"));
+  for (int i = 0; i < 6; ++i)
+    fs::copy_file(test::sample("osd_learn33.pcd"), box.file("ds/s" + std::to_string(i) + ".pcd"));
+  // Large report thumbnails keep each cloud in flight long enough (about 0.2 s) for the second signal.
+  const std::string common = box.file("ds") + " --set output.timings=false -j 1 --report " + box.file("r.html") +
+                             " --set render.thumbnail_width_px=2048";
+  Cli r = cli(box, "batch " + common + " -q -o " + box.file("full.jsonl"));
+  REQUIRE(r.status == 0);
+  const auto full = records(box.file("full.jsonl"));
+  bool stopped = false;
+  const std::string out = box.file("cut.jsonl"), err = box.file("err.txt");
+  // The second signal must land while a cloud is in flight: a few tries.
+  for (int attempt = 0; attempt < 3 && !stopped; ++attempt) {
+    fs::remove(out);
+    const pid_t pid = fork();
+    REQUIRE(pid >= 0);
+    if (pid == 0) {
+      const std::string cmd = std::string(GEOGRASP_CLI) + " batch " + common + " -o " + out + " 2>" + err;
+      execl("/bin/sh", "sh", "-c", ("exec " + cmd).c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    // Once the first record is written (the handlers are in place, the second cloud in flight).
+    for (int i = 0; i < 5000 && (!fs::exists(out) || test::read_bytes(out).find('\n') == std::string::npos); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    kill(pid, SIGINT);
+    // The second once the first was handled (two pending signals of one kind are one).
+    for (int i = 0; i < 5000 && test::read_bytes(err).find("interrupt again to stop at once") == std::string::npos; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    kill(pid, SIGINT);
+    int raw = 0;
+    REQUIRE(waitpid(pid, &raw, 0) == pid);
+    const std::string text = test::read_bytes(out), messages = test::read_bytes(err);
+    INFO("attempt " << attempt << ": " << messages);
+    REQUIRE(WIFEXITED(raw));
+    CHECK(WEXITSTATUS(raw) == 130);
+    CHECK((text.empty() || text.back() == '\n'));  // only whole lines
+    const auto partial = records(out);               // each one parses
+    CHECK(partial.size() < full.size());
+    stopped = messages.find("interrupted again: stopping now") != std::string::npos;
+  }
+  CHECK(stopped);
+  r = cli(box, "batch " + common + " -q --resume -o " + out);
+  CHECK(r.status == 0);
+  CHECK(records(out) == full);
+}
+
 TEST_CASE("cli batch --resume refuses a results file with a broken line in the middle", "[batch][cli]") {
   test::TempDir box;
   test::write_bytes(box.file("r.jsonl"), "{\"index\": 0}\nnot json\n{\"index\": 1}\n");

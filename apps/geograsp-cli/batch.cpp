@@ -33,16 +33,35 @@ using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
 std::atomic<int> g_signal{0};
+std::atomic<bool> g_writing{false};   // a record line is being written
+std::atomic<bool> g_stop_now{false};  // a second signal came
+constexpr char kStopNow[] =
+    "\ninterrupted again: stopping now; the records written so far are whole, --resume completes the rest\n";
+constexpr char kFinishing[] = "\ninterrupted: finishing the clouds in flight (interrupt again to stop at once)\n";
+
+void stop_now() {  // async-signal-safe
+  [[maybe_unused]] const ssize_t n = write(STDERR_FILENO, kStopNow, sizeof kStopNow - 1);
+  _exit(130);
+}
+
 extern "C" void on_signal(int sig) {
-  g_signal.store(sig);
+  if (g_signal.exchange(sig) == 0) {  // the first: finish the clouds in flight
+    [[maybe_unused]] const ssize_t n = write(STDERR_FILENO, kFinishing, sizeof kFinishing - 1);
+    return;
+  }
+  // The second: stop at once, unless a line is half written (its writer stops after it).
+  g_stop_now.store(true);
+  if (!g_writing.load()) stop_now();
 }
 
 // SIGINT and SIGTERM, from the start of a batch to its end, only raise a flag:
-// the workers finish the clouds in flight, every written line is whole.
+// the workers finish the clouds in flight, every written line is whole. A
+// second signal stops the batch at once, between two lines.
 class SignalGuard {
  public:
   SignalGuard() {
     g_signal.store(0);
+    g_stop_now.store(false);
     struct sigaction sa {};
     sa.sa_handler = on_signal;
     sigemptyset(&sa.sa_mask);
@@ -330,7 +349,10 @@ int run_batch(const BatchOptions& opt) {
       const std::string line = geograsp::json_text(rec) + "\n";
 
       std::lock_guard<std::mutex> lock(mutex);
+      g_writing.store(true);
       if (std::fwrite(line.data(), 1, line.size(), out) != line.size() || std::fflush(out) != 0) write_failed = true;
+      g_writing.store(false);
+      if (g_stop_now.load()) stop_now();
       summary.add(rec);
       if (!run.thumbnail_png.empty()) thumbnails[todo[k]] = std::move(run.thumbnail_png);
       ++done;
