@@ -9,7 +9,9 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <atomic>
 #include <random>
+#include <thread>
 
 #include <lzf.h>
 
@@ -293,4 +295,42 @@ TEST_CASE("our LZF decoder accepts and decodes exactly what liblzf does", "[io][
 TEST_CASE("the point limit is configurable", "[io]") {
   CHECK_THROWS_AS(read_cloud(test::sample("milk.pcd"), {1000}), InputError);
   CHECK(read_cloud(test::sample("milk.pcd"), {13704}).cloud.size() == 13704);
+}
+
+// Issue 19: a cloud truncated and rewritten by another process while it is read
+// gives the whole cloud or an InputError, never SIGBUS (the file used to be
+// mapped: its pages vanished with the truncation).
+TEST_CASE("a cloud rewritten while it is read: the cloud or an error, never a crash", "[io][bad-input]") {
+  test::TempDir box;
+  const std::string path = box.file("scene.pcd");
+  const std::string bytes = test::read_bytes(test::sample("osd_learn33.pcd"));
+  test::write_bytes(path, bytes);
+  const std::size_t expected = geograsp::read_cloud(path).cloud.size();
+  std::atomic<bool> stop{false};
+  std::thread writer([&] {
+    std::mt19937 random(19);
+    std::uniform_int_distribution<std::size_t> cut(0, bytes.size());
+    while (!stop.load()) {
+      // In place, as a careless tool would: truncate, then write the content again.
+      REQUIRE(truncate(path.c_str(), off_t(cut(random))) == 0);
+      std::FILE* f = std::fopen(path.c_str(), "r+b");
+      REQUIRE(f);
+      std::fwrite(bytes.data(), 1, bytes.size(), f);
+      std::fclose(f);
+    }
+  });
+  std::size_t whole = 0, errors = 0;
+  for (int i = 0; i < 60; ++i) {
+    try {
+      const geograsp::LoadedCloud c = geograsp::read_cloud(path);
+      CHECK(c.cloud.size() == expected);
+      ++whole;
+    } catch (const geograsp::InputError& e) {
+      CHECK(std::string(e.what()).find(path) != std::string::npos);
+      ++errors;
+    }
+  }
+  stop.store(true);
+  writer.join();
+  CHECK(whole + errors == 60);
 }

@@ -1,6 +1,5 @@
 #include <lzf.h>
 #include <fcntl.h>
-#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -8,6 +7,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <memory>
 #include <sstream>
 
 #include "io_detail.hpp"
@@ -23,25 +23,34 @@ LoadedCloud parse_view(std::string_view bytes, const std::string& name, const Re
   return detail::parse_pcd(bytes, name, limits);
 }
 
-// The file's pages mapped read-only and faulted in by one call (MAP_POPULATE):
-// no copy, and no page fault per 4 kB as the parser walks it.
-class MappedFile {
+// The file read into memory with pread(). Not mapped: another process truncating
+// the file while it is parsed would make a mapping's pages vanish (SIGBUS); a
+// copy stays whole, and a file shorter than its size at open is an error.
+class FileBytes {
  public:
-  MappedFile(const std::string& path, std::size_t size) : size_(size) {
+  FileBytes(const std::string& path, std::size_t size) : data_(new char[size]), size_(size) {
     const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd < 0) throw InputError(path, std::string("cannot open: ") + std::strerror(errno));
-    data_ = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
-    const int err = errno;
+    std::size_t got = 0;
+    while (got < size) {
+      const ssize_t n = ::pread(fd, data_.get() + got, size - got, off_t(got));
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) {
+        const int err = errno;
+        ::close(fd);
+        if (n == 0)
+          throw InputError(path, "file shrank from " + std::to_string(size) + " to " + std::to_string(got) +
+                                     " bytes while it was read (is another process writing it?)");
+        throw InputError(path, std::string("cannot read: ") + std::strerror(err));
+      }
+      got += std::size_t(n);
+    }
     ::close(fd);
-    if (data_ == MAP_FAILED) throw InputError(path, std::string("cannot map: ") + std::strerror(err));
   }
-  ~MappedFile() { ::munmap(data_, size_); }
-  MappedFile(const MappedFile&) = delete;
-  MappedFile& operator=(const MappedFile&) = delete;
-  std::string_view view() const { return {static_cast<const char*>(data_), size_}; }
+  std::string_view view() const { return {data_.get(), size_}; }
 
  private:
-  void* data_ = nullptr;
+  std::unique_ptr<char[]> data_;
   std::size_t size_ = 0;
 };
 
@@ -62,7 +71,7 @@ LoadedCloud read_cloud(const std::string& path, const ReadLimits& limits) {
   if (std::int64_t(st.st_size) > max_bytes)
     throw InputError(path, "file of " + std::to_string(st.st_size) + " bytes is larger than any cloud of " +
                                std::to_string(limits.max_points) + " points (input.max_points)");
-  const MappedFile file(path, std::size_t(st.st_size));
+  const FileBytes file(path, std::size_t(st.st_size));
   return parse_view(file.view(), path, limits);
 }
 
