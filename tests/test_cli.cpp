@@ -168,3 +168,46 @@ TEST_CASE("cli: --hand and --arm select presets; config --hand prints one", "[cl
   CHECK(r.status == 0);
   CHECK(nlohmann::json::parse(r.out)["hand"]["left"] == false);
 }
+
+// Issue 19: "-" reads the cloud from standard input (a pipe from a capture
+// program), with the same checks as a file.
+TEST_CASE("cli: - reads a PCD or PLY from standard input", "[cli][bad-input]") {
+  Sandbox box;
+  const std::string sample = test::sample("osd_learn28.pcd");
+  const std::string cli = std::string(GEOGRASP_CLI) + " grasp - --set output.timings=false -q";
+  auto piped = [&](const std::string& producer, const std::string& args = "") {
+    const std::string cmd = producer + " | " + cli + " " + args + " > " + box.file("stdout") + " 2> " + box.file("stderr");
+    const int raw = std::system(cmd.c_str());
+    return Result{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, read_bytes(box.file("stdout")), read_bytes(box.file("stderr"))};
+  };
+  // Down a pipe, the same document as from the file (but for the path).
+  const Result file = box.cli("grasp " + sample + " --set output.timings=false -q");
+  REQUIRE(file.status == 0);
+  const Result pipe = piped("cat " + sample);
+  REQUIRE(pipe.status == 0);
+  auto a = nlohmann::json::parse(file.out), b = nlohmann::json::parse(pipe.out);
+  CHECK(b["input"]["path"] == "-");
+  a["input"].erase("path"), b["input"].erase("path");
+  CHECK(a == b);
+  // A PLY, chosen by content as for files.
+  box.write("three.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                         "property float z\nend_header\n0 0 1\n0.1 0 1\n0 0.1 1\n");
+  const Result ply = piped("cat " + box.file("three.ply"));
+  CHECK(ply.status == 3);  // read, but three points hold no object
+  CHECK(nlohmann::json::parse(ply.out)["input"]["points"] == 3);
+  CHECK(nlohmann::json::parse(ply.out)["input"]["format"] == "ply/ascii");
+  // A truncated stream, an empty one, one over the point limit: one line naming "-".
+  const Result cut = piped("head -c 100000 " + sample);
+  CHECK(cut.status == 1);
+  CHECK(cut.err.find("error: -: truncated") != std::string::npos);
+  const Result empty = piped("true");
+  CHECK(empty.status == 1);
+  CHECK(empty.err.find("error: -: empty file") != std::string::npos);
+  const Result big = piped("cat " + sample, "--set input.max_points=1000");
+  CHECK(big.status == 1);
+  CHECK(big.err.find("input.max_points") != std::string::npos);
+  // Standard input once.
+  const Result twice = box.cli("grasp - - < /dev/null");
+  CHECK(twice.status == 2);
+  CHECK(twice.err.find("can be given once") != std::string::npos);
+}

@@ -7,6 +7,8 @@
 #include <iomanip>
 #include <sstream>
 
+#include <unistd.h>
+
 #include "geograsp/config.hpp"
 #include "geograsp/errors.hpp"
 #include "geograsp/frames.hpp"
@@ -39,7 +41,10 @@ CloudRun run_cloud(const std::string& path, const geograsp::Settings& settings, 
   CloudRun run;
   try {
     const auto t0 = std::chrono::steady_clock::now();
-    const geograsp::LoadedCloud loaded = geograsp::read_cloud(path, {settings.input.max_points});
+    // "-": the cloud comes down a pipe (standard input), with the same limits as a file.
+    const geograsp::LoadedCloud loaded =
+        path == "-" ? geograsp::read_cloud_from(STDIN_FILENO, "-", {settings.input.max_points})
+                    : geograsp::read_cloud(path, {settings.input.max_points});
     const double load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     const geograsp::CameraFrame frame = geograsp::camera_frame(loaded, settings.input);
     const geograsp::SceneResult result = geograsp::compute_grasps(loaded.cloud, frame, settings);
@@ -59,9 +64,9 @@ CloudRun run_cloud(const std::string& path, const geograsp::Settings& settings, 
                   result.points, result.objects.size(), with_grasp, result.times.total_ms, load_ms);
     run.summary = line;
     if (extend) extend(result, run.doc);
-    const std::string truth = geograsp::truth_path_for(path);
+    const std::string truth = path == "-" ? std::string() : geograsp::truth_path_for(path);
     std::error_code ec;
-    if (settings.truth.enabled && std::filesystem::exists(truth, ec)) {
+    if (settings.truth.enabled && !truth.empty() && std::filesystem::exists(truth, ec)) {
       try {
         run.doc["truth"] = geograsp::score_against_truth(truth, loaded.cloud, result, settings);
       } catch (const geograsp::Error& e) {
@@ -137,6 +142,7 @@ std::string cell(const json& value, int decimals) {
 }
 
 std::string stem(const std::string& path) {
+  if (path == "-") return "stdin";
   std::string name = path.substr(path.find_last_of('/') + 1);
   return name.substr(0, name.find_last_of('.'));
 }

@@ -102,6 +102,10 @@ int run_grasp(const GraspOptions& opt) {
       return kExitUsage;
     }
 
+  if (std::count(opt.clouds.begin(), opt.clouds.end(), "-") > 1) {
+    spdlog::error("- (standard input) can be given once");
+    return kExitUsage;
+  }
   int status = kExitOk;
   json docs = json::array();
   for (const std::string& path : opt.clouds) {
@@ -194,7 +198,7 @@ int main(int argc, char** argv) {
   GraspOptions g;
   bool verbose = false, quiet = false;
   CLI::App* grasp = app.add_subcommand("grasp", "Compute grasps for every object of each cloud; JSON to stdout or -o");
-  grasp->add_option("CLOUD", g.clouds, "PCD or PLY files")->required();
+  grasp->add_option("CLOUD", g.clouds, "PCD or PLY files; - reads one from standard input")->required();
   grasp->add_option("-c,--config", g.settings.config_file, "JSON configuration file (see config/default.json)");
   grasp->add_option("--hand", g.settings.hand,
                     "Hand profile: allegro-left (default), allegro-right, robotiq-2f-85, robotiq-2f-140, "

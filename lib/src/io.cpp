@@ -60,14 +60,37 @@ LoadedCloud parse_cloud(const std::string& bytes, const std::string& name, const
   return parse_view(bytes, name, limits);
 }
 
+namespace {
+// A cloud at the point limit with generous fields stays well below this.
+std::int64_t max_file_bytes(const ReadLimits& limits) {
+  return std::max<std::int64_t>(std::int64_t(1) << 28, limits.max_points * 256);
+}
+}  // namespace
+
+LoadedCloud read_cloud_from(int fd, const std::string& name, const ReadLimits& limits) {
+  const std::int64_t max_bytes = max_file_bytes(limits);
+  std::string bytes;
+  char chunk[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(fd, chunk, sizeof chunk);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw InputError(name, std::string("cannot read: ") + std::strerror(errno));
+    if (n == 0) break;
+    if (std::int64_t(bytes.size()) + n > max_bytes)
+      throw InputError(name, "more than " + std::to_string(max_bytes) + " bytes, larger than any cloud of " +
+                                 std::to_string(limits.max_points) + " points (input.max_points)");
+    bytes.append(chunk, std::size_t(n));
+  }
+  return parse_view(bytes, name, limits);
+}
+
 LoadedCloud read_cloud(const std::string& path, const ReadLimits& limits) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) throw InputError(path, std::strerror(errno));
   if (S_ISDIR(st.st_mode)) throw InputError(path, "is a directory, not a cloud file");
   if (!S_ISREG(st.st_mode)) throw InputError(path, "is not a regular file");
   if (st.st_size == 0) throw InputError(path, "empty file");
-  // A cloud at the point limit with generous fields stays well below this.
-  const std::int64_t max_bytes = std::max<std::int64_t>(std::int64_t(1) << 28, limits.max_points * 256);
+  const std::int64_t max_bytes = max_file_bytes(limits);
   if (std::int64_t(st.st_size) > max_bytes)
     throw InputError(path, "file of " + std::to_string(st.st_size) + " bytes is larger than any cloud of " +
                                std::to_string(limits.max_points) + " points (input.max_points)");

@@ -23,6 +23,11 @@ LoadedCloud read_cloud(const std::string& path, const ReadLimits& limits = {});
 /// Parses a cloud held in memory; `name` is used in error messages only.
 LoadedCloud parse_cloud(const std::string& bytes, const std::string& name, const ReadLimits& limits = {});
 
+/// Reads a .pcd or .ply from an open descriptor to its end (a pipe: standard
+/// input), no more bytes than a file of limits.max_points could hold; `name`
+/// (e.g. "standard input") starts the messages. Throws InputError.
+LoadedCloud read_cloud_from(int fd, const std::string& name, const ReadLimits& limits = {});
+
 /// Writes `cloud` (its coordinates, colours if any) with one label per point as a
 /// binary_compressed PCD, keeping the image grid of organized clouds, through
 /// write_output().
