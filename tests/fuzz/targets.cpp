@@ -3,7 +3,10 @@
 #include <lzf.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <string_view>
 #include <vector>
@@ -14,6 +17,8 @@
 #include "geograsp/frames.hpp"
 #include "geograsp/json.hpp"
 #include "geograsp/pipeline.hpp"
+#include "geograsp/synth/objects.hpp"
+#include "geograsp/truth.hpp"
 #include "io_detail.hpp"
 #include "lzf.hpp"
 
@@ -267,7 +272,86 @@ void lzf(const std::uint8_t* data, std::size_t size) {
   require(!ok || ours == theirs, "the decoders give different bytes");
 }
 
+// A folder of this process for the files the readers below need (they read paths, not bytes).
+const std::string& scratch() {
+  static const std::string dir = [] {
+    std::string t = (std::filesystem::temp_directory_path() / "geograsp-fuzz-XXXXXX").string();
+    if (!::mkdtemp(t.data())) throw std::runtime_error("fuzz: cannot make a scratch folder");
+    return t;
+  }();
+  return dir;
+}
+
+void put(const std::string& path, const std::uint8_t* data, std::size_t size) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(data), std::streamsize(size));
+}
+
+// Every number of a JSON value is finite (the writer turns NaN into null: none may appear).
+void require_finite(const json& j, const std::string& what) {
+  if (j.is_number_float()) require(std::isfinite(j.get<double>()), what + ": a non-finite number");
+  if (j.is_structured())
+    for (const json& e : j) require_finite(e, what);
+}
+
+// A truth file (geograsp-truth/1) scored against a fixed scene: the bundled
+// set's Coke can standing on the table, rendered and grasped once. Parts of any
+// kind, size and pose the bytes say; meshes name files that do not exist.
+void truth(const std::uint8_t* data, std::size_t size) {
+  using namespace geograsp::synth;
+  struct Scene {
+    geograsp::Settings settings;
+    geograsp::Cloud cloud;
+    geograsp::SceneResult result;
+  };
+  static const Scene scene = [] {
+    Scene sc;
+    sc.settings.compute.threads = 1;
+    const std::vector<ObjectModel> cat = catalogue("");
+    const ObjectModel* coke = &cat.front();
+    for (const ObjectModel& m : cat)
+      if (m.name == "coke") coke = &m;
+    const Camera cam = side_camera({0, 0, 0.04}, 1.1, 0.7);
+    sc.cloud = render_scene(cam, {{coke, rest(*coke, Eigen::Matrix3d::Identity()), "standing"}}, Table{}, Sensor{});
+    sc.result = geograsp::compute_grasps(sc.cloud, geograsp::CameraFrame{}, sc.settings);
+    return sc;
+  }();
+  const std::string path = scratch() + "/scene.truth.json";
+  put(path, data, size);
+  try {
+    const json t = geograsp::score_against_truth(path, scene.cloud, scene.result, scene.settings);
+    require_finite(t, "truth block");
+    for (const char* key : {"recall", "success_rate"})
+      if (t.contains(key) && t[key].is_number())
+        require(t[key].get<double>() >= 0 && t[key].get<double>() <= 1, std::string(key) + " outside [0, 1]");
+    require(!geograsp::json_text(t).empty(), "the truth block does not print");
+  } catch (const geograsp::Error& e) {
+    require(std::strlen(e.what()) > 0, "an error without a message");
+  }
+}
+
+// A batch manifest: .txt when the first byte is even, .jsonl otherwise, the
+// rest its text. What it lists need not exist (batch reports those per cloud);
+// every input it gives has a path, a name the JSON writer takes, and finite
+// reference contacts.
+void manifest(const std::uint8_t* data, std::size_t size) {
+  if (size < 1) return;
+  const std::string path = scratch() + (data[0] % 2 ? "/list.jsonl" : "/list.txt");
+  put(path, data + 1, size - 1);
+  try {
+    for (const geograsp::BatchInput& in : geograsp::expand_inputs({path})) {
+      require(!in.path.empty(), "an input without a path");
+      require(!geograsp::json_text(json{{"path", in.path}, {"name", in.name}}).empty(), "a name that does not print");
+      if (in.reference) require((*in.reference)[0].allFinite() && (*in.reference)[1].allFinite(), "a non-finite reference");
+    }
+  } catch (const geograsp::Error& e) {
+    require(std::strlen(e.what()) > 0, "an error without a message");
+  }
+}
+
 Target target(const std::string& name) {
+  if (name == "truth") return &truth;
+  if (name == "manifest") return &manifest;
   if (name == "pcd") return &pcd;
   if (name == "ply") return &ply;
   if (name == "config") return &config;

@@ -29,6 +29,8 @@ void config(const std::uint8_t* data, std::size_t size);     ///< a config docum
 void reference(const std::uint8_t* data, std::size_t size);  ///< the reference-grasp file parser
 void grasp(const std::uint8_t* data, std::size_t size);      ///< a small cloud through the whole method
 void lzf(const std::uint8_t* data, std::size_t size);        ///< our LZF decoder against liblzf's
+void truth(const std::uint8_t* data, std::size_t size);      ///< a truth file, scored against a fixed scene
+void manifest(const std::uint8_t* data, std::size_t size);   ///< a batch manifest (.txt or .jsonl)
 
 /// The promises a scene result and its JSON document keep whatever the input:
 /// every object with a status other than ok has a message; every number of a
