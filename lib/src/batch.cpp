@@ -84,6 +84,7 @@ void add_manifest(const std::string& manifest, std::vector<BatchInput>& out) {
     const json j = json::parse(line, nullptr, false);
     if (j.is_discarded() || !j.is_object() || !j.contains("path") || !j["path"].is_string())
       throw InputError(where, "expected a JSON object with a \"path\" string");
+    if (j["path"].get<std::string>().empty()) throw InputError(where, "the \"path\" is empty");  // found by fuzzing
     BatchInput input;
     input.path = resolve(manifest, j["path"].get<std::string>());
     input.name = j.contains("name") && j["name"].is_string() ? j["name"].get<std::string>() : object_name(input.path);
