@@ -13,16 +13,19 @@ ViewDepth::ViewDepth(const std::vector<Vec3>& pts, float cell_rad) : cell_(cell_
     const float u = p.x() / p.z(), v = p.y() / p.z();
     u_lo = std::min(u_lo, u), u_hi = std::max(u_hi, u), v_lo = std::min(v_lo, v), v_hi = std::max(v_hi, v);
   }
-  if (!(u_hi >= u_lo)) return;
   // Directions beyond +-2 (63 degrees off the axis) are no camera's: clamp the grid's size.
-  u_lo = std::max(u_lo, -2.0f), v_lo = std::max(v_lo, -2.0f), u_hi = std::min(u_hi, 2.0f), v_hi = std::min(v_hi, 2.0f);
+  u_lo = std::clamp(u_lo, -2.0f, 2.0f), v_lo = std::clamp(v_lo, -2.0f, 2.0f);
+  u_hi = std::clamp(u_hi, -2.0f, 2.0f), v_hi = std::clamp(v_hi, -2.0f, 2.0f);
+  if (!(u_hi >= u_lo && v_hi >= v_lo)) return;  // no point, or none inside those directions
   u0_ = u_lo, v0_ = v_lo;
   width_ = int((u_hi - u_lo) / cell_) + 1, height_ = int((v_hi - v_lo) / cell_) + 1;
   cells_.assign(std::size_t(width_) * std::size_t(height_), -1.0f);
   for (const Vec3& p : pts) {
     if (!is_finite(p) || !(p.z() > 0.05f)) continue;
-    const int cu = int((p.x() / p.z() - u0_) / cell_), cv = int((p.y() / p.z() - v0_) / cell_);
-    if (cu < 0 || cv < 0 || cu >= width_ || cv >= height_) continue;
+    // Checked as floats: a point far outside the grid does not fit an int (found by fuzzing).
+    const float fu = (p.x() / p.z() - u0_) / cell_, fv = (p.y() / p.z() - v0_) / cell_;
+    if (!(fu >= 0 && fv >= 0 && fu < float(width_) && fv < float(height_))) continue;
+    const int cu = int(fu), cv = int(fv);
     float& z = cells_[std::size_t(cv) * std::size_t(width_) + std::size_t(cu)];
     if (z < 0 || p.z() < z) z = p.z();
   }

@@ -314,8 +314,8 @@ void for_each_param(S& s, F&& f) {
     ParamSpec{"", "completed: share of mirrored points allowed to contradict the view.", 0, 1});
   f("grasp.view_cell_rad", s.grasp.view_cell_rad,
     ParamSpec{"rad", "completed: cell of the image-plane depth grid the view test uses (about 2 pixels of a "
-                     "640x480 camera).",
-              0.0005, 0.1, true});
+                     "640x480 camera; the grid spans at most +-2 in x/z and y/z: 64 MB at the smallest cell).",
+              0.001, 0.1, true});
   f("grasp.line_directions", s.grasp.line_directions,
     ParamSpec{"", "completed: lines through the centre searched for p1, p2 over 180 degrees of the cutting plane.",
               1, 360});
