@@ -392,13 +392,18 @@ TEST_CASE("cli batch: a second signal stops at once, between two lines", "[batch
   // Large report thumbnails keep each cloud in flight long enough (about 0.2 s) for the second signal.
   const std::string common = box.file("ds") + " --set output.timings=false -j 1 --report " + box.file("r.html") +
                              " --set render.thumbnail_width_px=2048";
+  const auto start = std::chrono::steady_clock::now();
   Cli r = cli(box, "batch " + common + " -q -o " + box.file("full.jsonl"));
   REQUIRE(r.status == 0);
+  // Not a timing assertion: where to aim the first signal (the middle of the second cloud).
+  const auto per_cloud = (std::chrono::steady_clock::now() - start) / 6;
   const auto full = records(box.file("full.jsonl"));
   bool stopped = false;
   const std::string out = box.file("cut.jsonl"), err = box.file("err.txt");
-  // The second signal must land while a cloud is in flight: a few tries.
-  for (int attempt = 0; attempt < 3 && !stopped; ++attempt) {
+  // The second signal must land while a cloud is in flight: a few tries. A try
+  // whose batch ended first (its handlers gone, the second signal then kills it,
+  // or the message never comes) only shows that lines stay whole.
+  for (int attempt = 0; attempt < 5 && !stopped; ++attempt) {
     fs::remove(out);
     const pid_t pid = fork();
     REQUIRE(pid >= 0);
@@ -410,6 +415,7 @@ TEST_CASE("cli batch: a second signal stops at once, between two lines", "[batch
     // Once the first record is written (the handlers are in place, the second cloud in flight).
     for (int i = 0; i < 5000 && (!fs::exists(out) || test::read_bytes(out).find('\n') == std::string::npos); ++i)
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    std::this_thread::sleep_for(per_cloud * (attempt + 1) / 6);
     kill(pid, SIGINT);
     // The second once the first was handled (two pending signals of one kind are one).
     for (int i = 0; i < 5000 && test::read_bytes(err).find("interrupt again to stop at once") == std::string::npos; ++i)
@@ -419,12 +425,13 @@ TEST_CASE("cli batch: a second signal stops at once, between two lines", "[batch
     REQUIRE(waitpid(pid, &raw, 0) == pid);
     const std::string text = test::read_bytes(out), messages = test::read_bytes(err);
     INFO("attempt " << attempt << ": " << messages);
-    REQUIRE(WIFEXITED(raw));
-    CHECK(WEXITSTATUS(raw) == 130);
     CHECK((text.empty() || text.back() == '\n'));  // only whole lines
     const auto partial = records(out);               // each one parses
-    CHECK(partial.size() < full.size());
+    CHECK(partial.size() <= full.size());
+    if (!WIFEXITED(raw)) continue;  // the batch had ended: the second signal met the default handler
+    CHECK(WEXITSTATUS(raw) == 130);
     stopped = messages.find("interrupted again: stopping now") != std::string::npos;
+    if (stopped) CHECK(partial.size() < full.size());
   }
   CHECK(stopped);
   r = cli(box, "batch " + common + " -q --resume -o " + out);
