@@ -115,7 +115,7 @@ TEST_CASE("render: a cloud without objects or points still gives a picture", "[r
 
 TEST_CASE("annotated PLY: the coloured cloud, then markers at the contacts", "[render]") {
   const test::Run run = test::run_file(test::sample("osd_learn28.pcd"));
-  const std::string ply = annotated_ply(run.loaded, run.result, run.settings);
+  const std::string ply = annotated_ply(run.result, run.settings);
   // Our reader takes the vertices (points and marker vertices) with their colours.
   const LoadedCloud back = parse_cloud(ply, "annotated.ply");
   REQUIRE(back.cloud.rgba.size() == back.cloud.size());

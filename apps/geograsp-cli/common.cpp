@@ -80,7 +80,7 @@ CloudRun run_cloud(const std::string& path, const geograsp::Settings& settings, 
       geograsp::write_output(outputs.render_png, geograsp::render_png(loaded, result, settings,
                                                                                int(pic.width_px), int(pic.height_px)));
     if (!outputs.annotated_ply.empty())
-      geograsp::write_output(outputs.annotated_ply, geograsp::annotated_ply(loaded, result, settings));
+      geograsp::write_output(outputs.annotated_ply, geograsp::annotated_ply(result, settings));
     if (outputs.thumbnail)
       run.thumbnail_png = geograsp::render_png(loaded, result, settings, int(pic.thumbnail_width_px),
                                                int(pic.thumbnail_width_px * 3 / 4), false);

@@ -57,9 +57,9 @@ void put(std::string& out, const void* p, std::size_t n) { out.append(static_cas
 
 }  // namespace
 
-std::string annotated_ply(const LoadedCloud& input, const SceneResult& result, const Settings& settings) {
-  const std::vector<Vec3> pts = points_in_camera(input.cloud.points, result.frame);
-  const std::vector<std::int64_t> colour = detail::point_colours(pts, result, settings);
+std::string annotated_ply(const SceneResult& result, const Settings& settings) {
+  const std::vector<Vec3>& pts = result.points_camera;
+  const std::vector<std::int64_t> colour = detail::point_colours(result);
   Mesh mesh;
   for (std::size_t i = 0; i < pts.size(); ++i)
     if (colour[i] >= 0) mesh.vertices.emplace_back(pts[i], std::uint32_t(colour[i]));

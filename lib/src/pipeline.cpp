@@ -228,13 +228,15 @@ SceneResult compute_grasps(const Cloud& cloud, const CameraFrame& frame, const S
 
   // Into the camera frame.
   auto t = Clock::now();
-  const std::vector<Vec3> pts = points_in_camera(cloud.points, frame);
+  out.points_camera = points_in_camera(cloud.points, frame);
+  const std::vector<Vec3>& pts = out.points_camera;
   for (const Vec3& p : pts) out.finite_points += is_finite(p);
   out.times.frame_ms = ms_since(t);
 
   // 1. z-cut.
   t = Clock::now();
-  const std::vector<std::uint32_t> cropped = crop(pts, s.crop);
+  out.cropped = crop(pts, s.crop);
+  const std::vector<std::uint32_t>& cropped = out.cropped;
   out.cropped_points = cropped.size();
   out.times.crop_ms = ms_since(t);
   if (out.finite_points == 0)

@@ -28,10 +28,10 @@ bool View::project(const Eigen::Vector3d& p_camera, Eigen::Vector2d& uv) const {
   return uv.allFinite();
 }
 
-std::vector<std::int64_t> detail::point_colours(const std::vector<Vec3>& pts, const SceneResult& result,
-                                                const Settings& settings) {
+std::vector<std::int64_t> detail::point_colours(const SceneResult& result) {
+  const std::vector<Vec3>& pts = result.points_camera;
   std::vector<std::int64_t> colour(pts.size(), -1);
-  for (std::uint32_t i : crop(pts, settings.crop)) colour[i] = colours::kOther;
+  for (std::uint32_t i : result.cropped) colour[i] = colours::kOther;
   for (std::size_t i = 0; i < pts.size() && i < result.labels.size(); ++i) {
     if (result.labels[i] == 1) colour[i] = colours::kTable;
     if (result.labels[i] >= 2) colour[i] = colours::object(int(result.labels[i]) - 2);
@@ -150,9 +150,8 @@ std::string rank_text(const ObjectResult& o) {
 
 }  // namespace
 
-View fit_view(const Cloud& cloud, const SceneResult& result, const Settings& settings, int width_px, int height_px) {
-  const std::vector<Vec3> pts = points_in_camera(cloud.points, result.frame);
-  return fit(pts, point_colours(pts, result, settings), result, settings, width_px, height_px);
+View fit_view(const SceneResult& result, const Settings& settings, int width_px, int height_px) {
+  return fit(result.points_camera, point_colours(result), result, settings, width_px, height_px);
 }
 
 std::string render_png(const LoadedCloud& input, const SceneResult& result, const Settings& settings, int width_px,
@@ -160,8 +159,8 @@ std::string render_png(const LoadedCloud& input, const SceneResult& result, cons
   if (width_px < 16 || height_px < 16 || width_px > 8192 || height_px > 8192)
     throw ConfigError("render: image size " + std::to_string(width_px) + "x" + std::to_string(height_px) +
                       " outside 16..8192 pixels");
-  const std::vector<Vec3> pts = points_in_camera(input.cloud.points, result.frame);
-  const std::vector<std::int64_t> colour = point_colours(pts, result, settings);
+  const std::vector<Vec3>& pts = result.points_camera;
+  const std::vector<std::int64_t> colour = point_colours(result);
   const View view = fit(pts, colour, result, settings, width_px, height_px);
   if (used) *used = view;
 

@@ -10,7 +10,6 @@ namespace geograsp::detail {
 
 /// Each point's colour, 0xRRGGBB: table grey, object k colours::object(k), other
 /// points inside the crop box light grey; -1 (left out) outside the box unless labelled.
-std::vector<std::int64_t> point_colours(const std::vector<Vec3>& points_camera, const SceneResult& result,
-                                        const Settings& settings);
+std::vector<std::int64_t> point_colours(const SceneResult& result);
 
 }  // namespace geograsp::detail

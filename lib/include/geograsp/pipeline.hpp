@@ -81,7 +81,9 @@ struct SceneResult {
   Vec3 table_normal = Vec3(0, -1, 0);  ///< camera frame, towards the camera: the one the rules used
   std::vector<ObjectResult> objects;
   std::vector<int> pick_order;        ///< ids of objects with a grasp, nearest the camera first
-  std::vector<std::uint32_t> labels;  ///< per input point: 0 none/removed, 1 table, 2 + k object k
+  std::vector<Vec3> points_camera;     ///< the input in the camera frame (NaNs kept), as the stages saw it
+  std::vector<std::uint32_t> cropped;  ///< input indices inside the crop box (stage 1), ascending
+  std::vector<std::uint32_t> labels;   ///< per input point: 0 none/removed, 1 table, 2 + k object k
   StageTimes times;
   std::vector<std::string> warnings;
 };

@@ -35,7 +35,7 @@ std::uint32_t object(int k);
 
 /// The view `settings.view` asks for ("camera" or "side"), fitted so that the
 /// scene (points inside the crop box) fills the image with a margin.
-View fit_view(const Cloud& cloud, const SceneResult& result, const Settings& settings, int width_px, int height_px);
+View fit_view(const SceneResult& result, const Settings& settings, int width_px, int height_px);
 
 /// The picture as PNG bytes: points as depth-shaded splats (table grey, each
 /// object in its colour), each best grasp's contacts as discs (thumb magenta,
@@ -49,6 +49,6 @@ std::string render_png(const LoadedCloud& input, const SceneResult& result, cons
 /// meshes for each best grasp: an octahedron at each contact (thumb magenta,
 /// finger cyan), a thin bar along the contact line, and bars for the palm axes.
 /// Binary little-endian PLY: vertex (x y z, uchar red green blue), face lists.
-std::string annotated_ply(const LoadedCloud& input, const SceneResult& result, const Settings& settings);
+std::string annotated_ply(const SceneResult& result, const Settings& settings);
 
 }  // namespace geograsp
