@@ -12,7 +12,7 @@ seed=${2:-2}
 ./build/bin/geograsp-synth objects "$out" --meshes data/samples/meshes --seed "$seed" --camera-seed "$seed" >/dev/null
 for method in completed paper original; do
   ./build/bin/geograsp-cli batch "$out" -o "$out/$method.jsonl" --summary "$out/$method.summary.json" -q \
-    --set grasp.method=$method || [ $? -eq 3 ]
+    --truth auto --set grasp.method=$method || [ $? -eq 3 ]
   python3 - "$method" "$out/$method.summary.json" <<'PY'
 import json, sys
 t = json.load(open(sys.argv[2]))["truth"]

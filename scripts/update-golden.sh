@@ -19,6 +19,6 @@ for method in paper completed; do
     done
   done
 done | xargs -P "$(nproc)" -L 1 bash -c 'method=$0; f=$1; shift; set=$(basename "$(dirname "$f")"); name=$(basename "$f" .pcd);
-  '"$cli"' grasp "$f" "$@" --set grasp.method=$method --set output.timings=false -q \
+  '"$cli"' grasp "$f" "$@" --truth auto --set grasp.method=$method --set output.timings=false -q \
     -o "tests/golden/$method/$set/$name.json" || [ $? -eq 3 ]'
 echo "golden files: $(find tests/golden -name '*.json' | wc -l)"

@@ -63,7 +63,7 @@ def main():
             f.write("VERSION .7\nFIELDS x y z\nPOINTS 1000000000\n")
         report = os.path.join(tmp, "report.html")
         run = subprocess.run([cli, "batch", ds, "-o", os.path.join(tmp, "r.jsonl"), "--report", report,
-                              "--reference", "grasp.txt", "-q", "--set", "render.report_thumbnails=6"],
+                              "--reference", "grasp.txt", "--truth", "auto", "-q", "--set", "render.report_thumbnails=6"],
                              capture_output=True, text=True)
         assert run.returncode == 1, run.stderr  # the broken file
         text = open(report, encoding="utf-8").read()

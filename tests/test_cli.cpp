@@ -211,3 +211,37 @@ TEST_CASE("cli: - reads a PCD or PLY from standard input", "[cli][bad-input]") {
   CHECK(twice.status == 2);
   CHECK(twice.err.find("can be given once") != std::string::npos);
 }
+
+// Issue "The library as a product": ground truth is scored only when asked
+// for, so a stray CLOUD.truth.json beside a cloud never changes the output.
+TEST_CASE("cli: --truth off by default, auto beside the cloud, or one file", "[cli][truth]") {
+  Sandbox box;
+  const std::string cloud = test::source_path("data/samples/objects/milk_standing.pcd");
+  const std::string truth = test::source_path("data/samples/objects/milk_standing.truth.json");
+  box.write("box.pcd", read_bytes(cloud));
+  box.write("box.truth.json", read_bytes(truth));
+  box.write("elsewhere.pcd", read_bytes(cloud));
+
+  Result r = box.cli("grasp " + box.file("box.pcd") + " -q");
+  REQUIRE(r.status == 0);
+  CHECK_FALSE(nlohmann::json::parse(r.out).contains("truth"));
+
+  r = box.cli("grasp " + box.file("box.pcd") + " --truth auto -q");
+  REQUIRE(r.status == 0);
+  const auto beside = nlohmann::json::parse(r.out);
+  REQUIRE(beside.contains("truth"));
+  CHECK(beside["truth"]["per_object"].size() == 1);
+
+  r = box.cli("grasp " + box.file("elsewhere.pcd") + " --truth auto -q");  // none beside: no block, no error
+  CHECK(r.status == 0);
+  CHECK_FALSE(nlohmann::json::parse(r.out).contains("truth"));
+
+  r = box.cli("grasp " + box.file("elsewhere.pcd") + " --truth " + box.file("box.truth.json") + " -q");
+  REQUIRE(r.status == 0);
+  CHECK(nlohmann::json::parse(r.out)["truth"] == beside["truth"]);
+
+  r = box.cli("batch " + box.file("box.pcd") + " --truth " + box.file("box.truth.json") + " -q -o " + box.file("r.jsonl"));
+  CHECK(r.status == 1);
+  CHECK(r.err.find("--truth auto") != std::string::npos);
+  CHECK(lines(r.err) == 1);
+}

@@ -241,6 +241,9 @@ int run_batch(const BatchOptions& opt) {
   std::pair<int, int> shard{1, 1};
   try {
     settings = load_settings(opt.settings);
+    if (!settings.truth.file.empty() && settings.truth.file != "auto")
+      throw geograsp::ConfigError("truth.file: batch scores each cloud against the truth file beside it; use "
+                                  "--truth auto (not one file, \"" + settings.truth.file + "\")");
     if (!opt.shard.empty()) shard = geograsp::parse_shard(opt.shard);
     inputs = geograsp::expand_inputs(opt.inputs);
   } catch (const geograsp::Error& e) {

@@ -31,6 +31,7 @@ geograsp::Settings load_settings(const SettingsOptions& opt) {
       geograsp::apply_override(settings, "hand.profile=" + opt.hand);
   }
   if (!opt.arm.empty()) geograsp::apply_override(settings, "arm.model=" + opt.arm);
+  if (!opt.truth.empty()) settings.truth.file = opt.truth;  // a path may hold '='
   for (const std::string& kv : opt.overrides) geograsp::apply_override(settings, kv);
   geograsp::validate(settings);
   return settings;
@@ -64,9 +65,12 @@ CloudRun run_cloud(const std::string& path, const geograsp::Settings& settings, 
                   result.points, result.objects.size(), with_grasp, result.times.total_ms, load_ms);
     run.summary = line;
     if (extend) extend(result, run.doc);
-    const std::string truth = path == "-" ? std::string() : geograsp::truth_path_for(path);
+    // Ground truth only when asked for: a stray file beside a cloud changes nothing.
+    const std::string& asked = settings.truth.file;
+    std::string truth = asked == "auto" ? (path == "-" ? std::string() : geograsp::truth_path_for(path)) : asked;
     std::error_code ec;
-    if (settings.truth.enabled && !truth.empty() && std::filesystem::exists(truth, ec)) {
+    if (asked == "auto" && !truth.empty() && !std::filesystem::exists(truth, ec)) truth.clear();
+    if (!truth.empty()) {
       try {
         run.doc["truth"] = geograsp::score_against_truth(truth, loaded.cloud, result, settings);
       } catch (const geograsp::Error& e) {

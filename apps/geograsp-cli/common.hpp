@@ -20,11 +20,11 @@ constexpr int kExitNoGrasp = 3;  // every cloud was read, but some cloud has no 
 constexpr int kExitInterrupted = 130;
 
 struct SettingsOptions {
-  std::string config_file, hand, arm;
+  std::string config_file, hand, arm, truth;
   std::vector<std::string> overrides;
 };
 
-/// -c, then --hand and --arm, then each --set. Throws geograsp::ConfigError.
+/// -c, then --hand, --arm and --truth, then each --set. Throws geograsp::ConfigError.
 geograsp::Settings load_settings(const SettingsOptions& options);
 
 /// One cloud through the whole method.

@@ -204,6 +204,9 @@ int main(int argc, char** argv) {
                     "Hand profile: allegro-left (default), allegro-right, robotiq-2f-85, robotiq-2f-140, "
                     "franka-hand, or a profile file (config/hands/*.json); applied after -c, before --set");
   grasp->add_option("--arm", g.settings.arm, "Arm geometry: pa10-7c (default) or pa10-mhi; applied after -c, before --set");
+  grasp->add_option("--truth", g.settings.truth,
+                    "Score against ground truth: a geograsp-truth/1 file, or auto for CLOUD.truth.json beside each "
+                    "cloud (truth.file; default none)");
   grasp->add_option("--set", g.settings.overrides, "Override one value: key=value (repeatable), e.g. grasp.top_k=3")
       ->allow_extra_args(false);
   grasp->add_option("-o,--output", g.output, "Write the JSON here instead of stdout (- is stdout; regular files are replaced atomically)");
@@ -249,6 +252,8 @@ int main(int argc, char** argv) {
   batch->add_option("-c,--config", b.settings.config_file, "JSON configuration file");
   batch->add_option("--hand", b.settings.hand, "Hand profile or profile file (see grasp --help)");
   batch->add_option("--arm", b.settings.arm, "Arm geometry: pa10-7c or pa10-mhi");
+  batch->add_option("--truth", b.settings.truth,
+                    "auto: score each cloud against CLOUD.truth.json beside it, when there is one (truth.file)");
   batch->add_option("--set", b.settings.overrides, "Override one value: key=value (repeatable)")
       ->allow_extra_args(false);
   batch->add_flag("-v,--verbose", verbose, "A log line per cloud");

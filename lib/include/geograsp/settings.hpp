@@ -125,9 +125,9 @@ struct ArmSettings {
   double margin_weight = 1.0;    ///< cost = norm(q - rest) - margin_weight x smallest joint-limit margin
 };
 
-/// Scoring against ground truth (CLOUD.truth.json beside the cloud).
+/// Scoring against ground truth (a geograsp-truth/1 file, e.g. CLOUD.truth.json from geograsp-synth).
 struct TruthSettings {
-  bool enabled = true;                 ///< score when a truth file is found
+  std::string file;                    ///< "" off, "auto": CLOUD.truth.json beside the cloud, else the file's path
   double mu = 0.5;                     ///< friction coefficient: cone half-angle atan(mu)
   double com_max_distance_m = 0.03;    ///< the contact line must pass this near the true centre of mass
   double table_clearance_m = 0.0;      ///< fingertips and palm must stay this far above the true table
@@ -394,8 +394,10 @@ void for_each_param(S& s, F&& f) {
     ParamSpec{"rad", "Arm-angle sampling step inside each exact feasible interval (then refined).", 0.001, 1});
   f("arm.margin_weight", s.arm.margin_weight,
     ParamSpec{"", "Solution cost = norm(q - reference) - this x the smallest joint-limit margin (rad).", 0, 100});
-  f("truth.enabled", s.truth.enabled,
-    ParamSpec{"", "Score each object against CLOUD.truth.json when it sits beside the cloud (geograsp-synth)."});
+  f("truth.file", s.truth.file,
+    ParamSpec{"", "Ground truth to score against (the truth block): empty for none, auto for CLOUD.truth.json beside "
+                  "each cloud (skipped when there is none), or one truth file's path (grasp only). The CLI's --truth "
+                  "sets it."});
   f("truth.mu", s.truth.mu,
     ParamSpec{"", "Friction coefficient of the closing test: force closure when the line between the touch points is "
                   "within atan(mu) of both inward true normals.",
