@@ -22,6 +22,7 @@ add_executable(geograsp_tests
   test_output_paths.cpp
   test_truth.cpp
   test_centre_line.cpp
+  test_pcl_adapter.cpp
   fuzz/targets.cpp
 )
 target_link_libraries(geograsp_tests PRIVATE geograsp geograsp_render geograsp_synth Catch2::Catch2 liblzf::liblzf ${PCL_LIBRARIES}

@@ -3,9 +3,7 @@
 #include <cstdio>
 #include <exception>
 
-#include "geograsp/frames.hpp"
-#include "geograsp/io.hpp"
-#include "geograsp/pipeline.hpp"
+#include "geograsp/geograsp.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 2) {
