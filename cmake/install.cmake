@@ -1,16 +1,16 @@
-# Install rules: the library (static, position independent), the headers of
-# its public surface, a CMake package (find_package(geograsp) ->
-# geograsp::geograsp) and a pkg-config file; the CLI when it is built.
+# Install rules: the library (static, or shared with -DBUILD_SHARED_LIBS=ON;
+# position independent either way) as geograsp::core and geograsp::io with
+# geograsp::geograsp joining them, the public headers (lib/include/geograsp),
+# a CMake package (find_package(geograsp)) and a pkg-config file; the CLI
+# when it is built.
 include(CMakePackageConfigHelpers)
 
-install(TARGETS geograsp EXPORT geograsp-targets
+install(TARGETS geograsp geograsp_core geograsp_io EXPORT geograsp-targets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-# The headers of the core library; the generator's (synth/), the scorer's
-# (truth.hpp) and the pictures' (render.hpp) belong to targets not installed.
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/lib/include/geograsp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
-        PATTERN "synth" EXCLUDE PATTERN "truth.hpp" EXCLUDE PATTERN "render.hpp" EXCLUDE)
+# The public headers; the internal ones live beside their sources (lib/core, ...).
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/lib/include/geograsp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 set(geograsp_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/geograsp)
 install(EXPORT geograsp-targets NAMESPACE geograsp:: DESTINATION ${geograsp_cmake_dir})

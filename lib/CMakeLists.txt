@@ -1,62 +1,103 @@
-# The method as a library: one source file per stage, no printing, no exiting.
-add_library(geograsp
-  src/io.cpp
-  src/output_file.cpp
-  src/io_pcd.cpp
-  src/lzf.cpp
-  src/io_ply.cpp
-  src/config.cpp
-  src/frames.cpp
-  src/geometry.cpp
-  src/spatial_grid.cpp
-  src/kdtree.cpp
-  src/view_knn.cpp
-  src/ball_scan.cpp
-  src/crop.cpp
-  src/table.cpp
-  src/clusters.cpp
-  src/outliers.cpp
-  src/object_axis.cpp
-  src/grasping_areas.cpp
-  src/completion.cpp
-  src/centre_line.cpp
-  src/surface.cpp
-  src/ranking.cpp
-  src/profiles.cpp
-  src/hand_pose.cpp
-  src/arm.cpp
-  src/pipeline.cpp
-  src/json_output.cpp
-  src/batch.cpp
-)
-add_library(geograsp::geograsp ALIAS geograsp)
-target_include_directories(geograsp PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-                                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-                                    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(geograsp PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE liblzf::liblzf)
-# Position independent: the static library can go into a shared object (a Python module, a ROS nodelet).
-set_target_properties(geograsp PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_compile_options(geograsp PRIVATE -Wall -Wextra -Wpedantic)
+# The library, one target per folder; the tree is the dependency graph:
+#   core, kernels, robot <- pipeline        (geograsp_core: the method; Eigen only in its interface)
+#   geograsp_core <- io                    (geograsp_io: PCD, PLY, LZF, JSON, settings files)
+#   geograsp = core + io                   (what find_package(geograsp) users link)
+#   geograsp <- render (cairo), shapes <- eval (truth scoring, batch summaries), shapes <- synth
+# Public headers: include/geograsp (installed). Every other header is internal.
+# One source file per stage; no printing, no exiting.
+
+set(geograsp_warnings -Wall -Wextra -Wpedantic)
 # -fno-math-errno: sqrt becomes one instruction the compiler can vectorize (the
 # outlier filter's distance sums); nothing reads errno. -ffp-contract=off: no
 # fused multiply-adds, so results do not depend on the target's instructions.
-target_compile_options(geograsp PRIVATE -fno-math-errno -ffp-contract=off)
+set(geograsp_math -fno-math-errno -ffp-contract=off)
+
+function(geograsp_part target)
+  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+                                       PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  # Position independent: a static archive can go into a shared object (a Python module, a ROS nodelet).
+  set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_compile_options(${target} PRIVATE ${geograsp_warnings} ${geograsp_math})
+endfunction()
+
+# The method: the paper's stages (core/), the search structures under them
+# (kernels/), hand and arm targets (robot/), and the function that runs them (pipeline/).
+add_library(geograsp_core
+  core/frames.cpp
+  core/crop.cpp
+  core/table.cpp
+  core/clusters.cpp
+  core/outliers.cpp
+  core/geometry.cpp
+  core/object_axis.cpp
+  core/grasping_areas.cpp
+  core/completion.cpp
+  core/centre_line.cpp
+  core/surface.cpp
+  core/ranking.cpp
+  kernels/spatial_grid.cpp
+  kernels/kdtree.cpp
+  kernels/view_knn.cpp
+  kernels/ball_scan.cpp
+  robot/profiles.cpp
+  robot/hand_pose.cpp
+  robot/arm.cpp
+  pipeline/validate.cpp
+  pipeline/pipeline.cpp
+)
+geograsp_part(geograsp_core)
+# nlohmann-json privately (header only): the hand profiles are JSON documents.
+target_link_libraries(geograsp_core PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+set_target_properties(geograsp_core PROPERTIES EXPORT_NAME core)
+add_library(geograsp::core ALIAS geograsp_core)
+
+# Reading clouds, writing results: PCD, PLY, LZF, the JSON document, settings files.
+add_library(geograsp_io
+  io/io.cpp
+  io/output_file.cpp
+  io/io_pcd.cpp
+  io/lzf.cpp
+  io/io_ply.cpp
+  io/config.cpp
+  io/json_output.cpp
+)
+geograsp_part(geograsp_io)
+target_link_libraries(geograsp_io PUBLIC geograsp_core nlohmann_json::nlohmann_json PRIVATE liblzf::liblzf)
+set_target_properties(geograsp_io PROPERTIES EXPORT_NAME io)
+add_library(geograsp::io ALIAS geograsp_io)
+
+# What a user links: <geograsp/geograsp.hpp>.
+add_library(geograsp INTERFACE)
+target_link_libraries(geograsp INTERFACE geograsp_core geograsp_io)
+add_library(geograsp::geograsp ALIAS geograsp)
 
 # The rest serves the apps and the tests only.
 if(NOT (GEOGRASP_BUILD_APPS OR GEOGRASP_BUILD_TESTS OR GEOGRASP_FUZZ))
   return()
 endif()
 
-# Virtual depth camera over simple shapes: clouds with a known answer for the
-# tests (and the bundled object set).
-add_library(geograsp_synth src/synth/raycast.cpp src/synth/mesh.cpp src/synth/objects.cpp src/truth.cpp)
-target_link_libraries(geograsp_synth PUBLIC geograsp)
-target_compile_options(geograsp_synth PRIVATE -Wall -Wextra -Wpedantic)
+# The true shapes: boxes, cylinders, ellipsoids and meshes, ray casting and
+# surface distance (the virtual camera, and the truth scorer's closing hand).
+add_library(geograsp_shapes shapes/raycast.cpp shapes/mesh.cpp)
+geograsp_part(geograsp_shapes)
+target_link_libraries(geograsp_shapes PUBLIC geograsp)
+
+# Evaluation: truth scoring (the hand closed on the true shape) and batch summaries.
+add_library(geograsp_eval eval/truth.cpp eval/batch.cpp)
+geograsp_part(geograsp_eval)
+target_link_libraries(geograsp_eval PUBLIC geograsp geograsp_shapes)
+
+# The data generator: Table 1's objects at rest on a table, seen by a noisy
+# depth camera, with their truth files (geograsp-synth and the tests only).
+add_library(geograsp_synth synth/objects.cpp)
+geograsp_part(geograsp_synth)
+target_link_libraries(geograsp_synth PUBLIC geograsp_shapes)
 
 # Pictures (PNG via cairo, annotated PLY): the CLI's --render, --annotated-out
 # and batch --report. Apart from the method so that the library needs no cairo.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET GLOBAL cairo)
-add_library(geograsp_render src/render.cpp src/annotated_ply.cpp)
+add_library(geograsp_render render/render.cpp render/annotated_ply.cpp)
+geograsp_part(geograsp_render)
 target_link_libraries(geograsp_render PUBLIC geograsp PRIVATE PkgConfig::CAIRO)
-target_compile_options(geograsp_render PRIVATE -Wall -Wextra -Wpedantic)

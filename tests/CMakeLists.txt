@@ -5,30 +5,31 @@ include(Catch)
 
 add_executable(geograsp_tests
   main.cpp
-  test_ranking.cpp
-  test_stages.cpp
-  test_io.cpp
-  test_config.cpp
-  test_known_answer.cpp
-  test_real.cpp
-  test_cli.cpp
-  test_arm.cpp
-  test_hand.cpp
-  test_batch.cpp
-  test_golden.cpp
-  test_synth.cpp
-  test_fuzz_corpus.cpp
-  test_render.cpp
-  test_output_paths.cpp
-  test_truth.cpp
-  test_centre_line.cpp
-  test_pcl_adapter.cpp
+  # tests/<part> mirrors lib/<part>
+  core/test_stages.cpp
+  core/test_ranking.cpp
+  core/test_known_answer.cpp
+  core/test_centre_line.cpp
+  robot/test_arm.cpp
+  robot/test_hand.cpp
+  pipeline/test_real.cpp
+  pipeline/test_golden.cpp
+  io/test_io.cpp
+  io/test_config.cpp
+  io/test_output_paths.cpp
+  io/test_fuzz_corpus.cpp
+  io/test_pcl_adapter.cpp
+  eval/test_truth.cpp
+  eval/test_batch.cpp
+  render/test_render.cpp
+  synth/test_synth.cpp
+  cli/test_cli.cpp
   fuzz/targets.cpp
 )
-target_link_libraries(geograsp_tests PRIVATE geograsp geograsp_render geograsp_synth Catch2::Catch2 liblzf::liblzf ${PCL_LIBRARIES}
+target_link_libraries(geograsp_tests PRIVATE geograsp geograsp_render geograsp_eval geograsp_synth Catch2::Catch2 liblzf::liblzf ${PCL_LIBRARIES}
   PkgConfig::CAIRO)  # the render tests decode PNGs with cairo's reader
 target_include_directories(geograsp_tests PRIVATE ${PCL_INCLUDE_DIRS} ${CMAKE_CURRENT_SOURCE_DIR}
-  ${PROJECT_SOURCE_DIR}/lib/src)  # internal headers (search structures) are tested too
+  ${PROJECT_SOURCE_DIR}/lib)  # internal headers (the stages, search structures) are tested too
 target_compile_definitions(geograsp_tests PRIVATE
   GEOGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GEOGRASP_CLI="$<TARGET_FILE:geograsp-cli>"

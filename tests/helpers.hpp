@@ -12,7 +12,7 @@
 #include "geograsp/frames.hpp"
 #include "geograsp/io.hpp"
 #include "geograsp/pipeline.hpp"
-#include "geograsp/synth/raycast.hpp"
+#include "shapes/raycast.hpp"
 
 namespace test {
 

@@ -1,5 +1,8 @@
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
 add_executable(geograsp-cli main.cpp common.cpp batch.cpp bench.cpp report.cpp)
-target_link_libraries(geograsp-cli PRIVATE geograsp geograsp_render geograsp_synth CLI11::CLI11 spdlog::spdlog)
+# The CLI is in the tree: it may use the internal headers (lib/eval, lib/render, ...).
+target_include_directories(geograsp-cli PRIVATE ${PROJECT_SOURCE_DIR}/lib)
+# geograsp_synth for bench alone: its workload is generated objects (truth scoring needs only the shapes).
+target_link_libraries(geograsp-cli PRIVATE geograsp geograsp_render geograsp_eval geograsp_synth CLI11::CLI11 spdlog::spdlog)
 target_compile_options(geograsp-cli PRIVATE -Wall -Wextra -Wpedantic)

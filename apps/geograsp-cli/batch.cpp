@@ -19,7 +19,7 @@
 #include <sstream>
 #include <thread>
 
-#include "geograsp/batch.hpp"
+#include "eval/batch.hpp"
 #include "geograsp/config.hpp"
 #include "geograsp/errors.hpp"
 #include "geograsp/io.hpp"

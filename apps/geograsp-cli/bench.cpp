@@ -13,13 +13,14 @@
 #include <string>
 #include <vector>
 
-#include "geograsp/completion.hpp"
+#include "core/completion.hpp"
 #include "geograsp/errors.hpp"
 #include "geograsp/frames.hpp"
 #include "geograsp/io.hpp"
 #include "geograsp/json.hpp"
 #include "geograsp/pipeline.hpp"
-#include "geograsp/synth/objects.hpp"
+#include "synth/objects.hpp"
+#include "pipeline/grasp_object.hpp"
 
 namespace cli {
 namespace {

@@ -14,8 +14,8 @@
 #include "geograsp/frames.hpp"
 #include "geograsp/io.hpp"
 #include "geograsp/json.hpp"
-#include "geograsp/render.hpp"
-#include "geograsp/truth.hpp"
+#include "render/render.hpp"
+#include "eval/truth.hpp"
 
 namespace cli {
 

@@ -25,7 +25,7 @@
 #include "geograsp/io.hpp"
 #include "geograsp/json.hpp"
 #include "geograsp/pipeline.hpp"
-#include "geograsp/profiles.hpp"
+#include "robot/profiles.hpp"
 
 namespace {
 

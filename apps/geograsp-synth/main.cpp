@@ -8,7 +8,7 @@
 
 #include "geograsp/errors.hpp"
 #include "geograsp/io.hpp"
-#include "geograsp/synth/objects.hpp"
+#include "synth/objects.hpp"
 
 namespace {
 

@@ -11,16 +11,16 @@
 #include <string_view>
 #include <vector>
 
-#include "geograsp/batch.hpp"
+#include "eval/batch.hpp"
 #include "geograsp/config.hpp"
 #include "geograsp/errors.hpp"
 #include "geograsp/frames.hpp"
 #include "geograsp/json.hpp"
 #include "geograsp/pipeline.hpp"
-#include "geograsp/synth/objects.hpp"
-#include "geograsp/truth.hpp"
-#include "io_detail.hpp"
-#include "lzf.hpp"
+#include "synth/objects.hpp"
+#include "eval/truth.hpp"
+#include "io/io_detail.hpp"
+#include "io/lzf.hpp"
 
 namespace fuzz {
 namespace {

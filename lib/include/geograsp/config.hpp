@@ -19,9 +19,6 @@ void apply_config_file(Settings& settings, const std::string& path);
 /// Applies one "key=value" override; the value is JSON (1.5, true, [0,-1,0]) or a bare string.
 void apply_override(Settings& settings, const std::string& assignment);
 
-/// Checks the rules that involve several values (min <= max, frames, ...).
-void validate(const Settings& settings);
-
 /// Every value, nested by section, as config/default.json holds it.
 nlohmann::json to_json(const Settings& settings);
 

@@ -8,16 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "geograsp/completion.hpp"
 #include "geograsp/cloud.hpp"
-#include "geograsp/arm.hpp"
 #include "geograsp/frames.hpp"
-#include "geograsp/grasping_areas.hpp"
-#include "geograsp/hand_pose.hpp"
-#include "geograsp/object_axis.hpp"
-#include "geograsp/ranking.hpp"
+#include "geograsp/result.hpp"
 #include "geograsp/settings.hpp"
-#include "geograsp/table.hpp"
 
 namespace geograsp {
 
@@ -90,18 +84,5 @@ struct SceneResult {
 
 /// The whole method on one cloud (in its own frame; `frame` maps it to the camera).
 SceneResult compute_grasps(const Cloud& cloud, const CameraFrame& frame, const Settings& settings);
-
-/// What grasp.method = completed needs of the scene around an object: what the
-/// camera measured (every point of the cloud, camera frame) and the table plane.
-struct SceneView {
-  const ViewDepth* view = nullptr;
-  std::optional<Plane> table;
-  double tip_radius_m = 0.012;  ///< hand.tip_radius_m: the fingertips that must stay above the table
-};
-
-/// Stages 4-9 on one object's points (camera frame). threads > 1 shares the
-/// outlier filter's searches on large objects; the result does not change.
-ObjectResult grasp_object(const std::vector<Vec3>& points, const Vec3& table_normal, const GraspSettings& settings,
-                          int threads = 1, const SceneView& scene = {});
 
 }  // namespace geograsp

@@ -437,4 +437,10 @@ void for_each_param(S& s, F&& f) {
     ParamSpec{"", "Write per-stage timings; off gives byte-identical output for the same input."});
 }
 
+/// Checks the rules that involve several values (min <= max, rigid frames, a
+/// hand profile named in C++ without its values); throws ConfigError. Every
+/// compute_grasps() call runs it. Single values are checked where they are set
+/// (apply_config, apply_override).
+void validate(const Settings& settings);
+
 }  // namespace geograsp

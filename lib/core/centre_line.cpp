@@ -1,0 +1,151 @@
+#include "core/centre_line.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace geograsp {
+namespace {
+
+using P2 = Eigen::Vector2f;
+
+float cross(const P2& o, const P2& a, const P2& b) {
+  return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+}
+
+// Convex hull, counter-clockwise, no repeated first vertex (Andrew's monotone chain).
+std::vector<P2> convex_hull(std::vector<P2> p) {
+  std::sort(p.begin(), p.end(), [](const P2& a, const P2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  if (p.size() < 3) return p;
+  std::vector<P2> h(2 * p.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (std::size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
+    h[k++] = p[i - 1];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+struct Hit {
+  bool found = false;
+  float t = 0;   // distance from the origin along the ray
+  P2 normal;     // outward, averaged over the hull's edges near the hit
+};
+
+// Where the ray from the origin (inside the hull) along d leaves it, and the
+// hull's outward normal there: the length-weighted mean of the edge normals
+// within `window` of the hit along the perimeter (one edge of a noisy hull is
+// no face).
+Hit leave(const std::vector<P2>& hull, const P2& d, float window) {
+  Hit hit;
+  const std::size_t n = hull.size();
+  for (std::size_t i = 0; i < n && !hit.found; ++i) {
+    const P2 a = hull[i], b = hull[(i + 1) % n], e = b - a;
+    const float den = d.x() * e.y() - d.y() * e.x();
+    if (std::abs(den) < 1e-12f) continue;
+    const float t = (a.x() * e.y() - a.y() * e.x()) / den;       // along d
+    const float s = (a.x() * d.y() - a.y() * d.x()) / den;       // along the edge
+    if (t <= 0 || s < 0 || s > 1) continue;
+    hit = {true, t, P2::Zero()};
+    // Walk both ways from the hit, summing edge normals (e rotated clockwise is outward for a CCW hull).
+    P2 sum = P2(e.y(), -e.x()).normalized() * std::max(1e-6f, std::min(window, e.norm()));
+    float left = window - (1 - s) * e.norm(), right = window - s * e.norm();
+    for (std::size_t j = (i + 1) % n, step = 0; left > 0 && step < n; j = (j + 1) % n, ++step) {
+      const P2 f = hull[(j + 1) % n] - hull[j];
+      sum += P2(f.y(), -f.x()).normalized() * std::min(left, f.norm());
+      left -= f.norm();
+    }
+    for (std::size_t j = (i + n - 1) % n, step = 0; right > 0 && step < n; j = (j + n - 1) % n, ++step) {
+      const P2 f = hull[(j + 1) % n] - hull[j];
+      sum += P2(f.y(), -f.x()).normalized() * std::min(right, f.norm());
+      right -= f.norm();
+    }
+    hit.normal = sum.normalized();
+  }
+  return hit;
+}
+
+}  // namespace
+
+CentreLine best_centre_line(const std::vector<Vec3>& pts, const std::vector<std::uint32_t>& cut, const Vec3& c,
+                            const Vec3& axis, const Vec3& first_direction, const std::optional<Plane>& table,
+                            const CentreLineSettings& s) {
+  CentreLine best;
+  if (cut.size() < 3 || s.directions < 1) return best;
+  // Coordinates in the cutting plane, the first axis the paper's direction.
+  const Vec3 v = axis.normalized();
+  Vec3 e1 = first_direction - first_direction.dot(v) * v;
+  e1 = e1.norm() > 1e-3f ? e1.normalized() : v.unitOrthogonal();
+  const Vec3 e2 = v.cross(e1);
+  // The cross-section, and (the object rests on the table) each point dropped onto it.
+  std::vector<P2> section;
+  section.reserve(2 * cut.size());
+  for (std::uint32_t i : cut) {
+    const Vec3 q = pts[i] - c;
+    section.emplace_back(q.dot(e1), q.dot(e2));
+    if (table) {
+      const Vec3 dropped = pts[i] - table->signed_distance(pts[i]) * table->normal - c;
+      section.emplace_back(dropped.dot(e1), dropped.dot(e2));
+    }
+  }
+  std::vector<P2> hull = convex_hull(std::move(section));
+  if (hull.size() < 3) return best;
+  // A centre outside the cross-section (the front of an object the mirror did
+  // not complete, seen in a slice below its top): the lines go through the
+  // cross-section's own centroid instead.
+  Vec3 centre = c;
+  bool inside = true;
+  for (std::size_t i = 0; i < hull.size(); ++i)
+    inside = inside && cross(hull[i], hull[(i + 1) % hull.size()], P2::Zero()) > 0;
+  if (!inside) {
+    double area2 = 0;
+    Eigen::Vector2d g = Eigen::Vector2d::Zero();
+    for (std::size_t i = 0; i < hull.size(); ++i) {
+      const P2 &a = hull[i], &b = hull[(i + 1) % hull.size()];
+      const double w = double(a.x()) * double(b.y()) - double(b.x()) * double(a.y());
+      area2 += w;
+      g += w * (a + b).cast<double>();
+    }
+    if (!(area2 > 1e-12)) return best;
+    const P2 shift = (g / (3.0 * area2)).cast<float>();
+    for (P2& h : hull) h -= shift;
+    centre = c + shift.x() * e1 + shift.y() * e2;
+  }
+  const float window = float(s.normal_window_m);
+  const double tip = s.tip_radius_m, reach = 0.5 * s.max_width_m + s.tip_radius_m;
+  double best_cost = std::numeric_limits<double>::infinity(), narrowest = 0;
+  for (std::int64_t k = 0; k < s.directions; ++k) {
+    const double a = M_PI * double(k) / double(s.directions);
+    const P2 d2(float(std::cos(a)), float(std::sin(a)));
+    const Vec3 d = d2.x() * e1 + d2.y() * e2;
+    const double tilt = table ? std::abs(double(table->normal.dot(d))) : 0.0;
+    if (tilt > std::sin(s.max_tilt_rad)) continue;  // too steep
+    const Hit hi = leave(hull, d2, window), lo = leave(hull, -d2, window);
+    if (!hi.found || !lo.found) continue;
+    const double width = double(hi.t + lo.t);
+    if (narrowest == 0 || width < narrowest) narrowest = width;
+    if (width > s.max_width_m) continue;
+    const Vec3 p1 = centre - lo.t * d, p2 = centre + hi.t * d;
+    // Fingertips that open fully and close along the line stay above the table.
+    if (table && double(table->signed_distance(0.5f * (p1 + p2))) - reach * tilt < tip) continue;
+    const double worst =
+        std::acos(std::clamp(double(std::min(hi.normal.dot(d2), lo.normal.dot(-d2))), -1.0, 1.0));
+    const double cost = worst + s.width_weight_rad_per_m * width;
+    if (!(cost < best_cost)) continue;
+    best_cost = cost;
+    best.found = true;
+    best.direction = d;
+    best.contacts = {p1, p2};
+    best.normals = {lo.normal.x() * e1 + lo.normal.y() * e2, hi.normal.x() * e1 + hi.normal.y() * e2};
+    best.worst_angle_rad = worst;
+  }
+  best.narrowest_m = narrowest;
+  return best;
+}
+
+}  // namespace geograsp

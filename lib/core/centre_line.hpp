@@ -1,0 +1,53 @@
+// Stages 5-9, grasp.method = completed: the grasp is the most antipodal line
+// through the completed object's centre. The paper takes p1, p2 as the
+// extremes of the cutting cloud along one camera axis; on a box or a lying
+// cylinder those are corners or edges, and the line between them passes
+// centimetres from the centre of mass. Here the cross-section (the cutting
+// cloud in the cutting plane, and each of its points dropped onto the table:
+// the object rests on it, and the camera never sees its bottom) is wrapped in
+// its convex hull, and lines through the centre c inside the cutting plane are
+// searched every 180 / directions degrees, starting at the paper's direction.
+// A line's contacts are where it leaves the hull, their normals the hull's
+// (averaged over normal_window_m of its perimeter). Kept: the line whose
+// larger angle to a normal is smallest (plus width_weight x width, so that of
+// two equally antipodal lines the narrower wins), among those that fit the hand
+// (max_width_m), are at most max_tilt_rad steep, and whose fingertips, opened
+// fully and closing along the line, stay above the table.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "core/geometry.hpp"
+
+namespace geograsp {
+
+struct CentreLineSettings {
+  std::int64_t directions = 18;         ///< lines searched over 180 degrees of the cutting plane
+  double normal_window_m = 0.02;        ///< hull edges this near a contact (along the perimeter) give its normal
+  double tip_radius_m = 0.012;          ///< fingertips of this radius must stay above the table
+  double max_width_m = 0.177;           ///< wider lines do not fit the hand (and the opening of the fingertips)
+  double max_tilt_rad = 0.175;          ///< lines at most this steep to the table (when there is one)
+  double width_weight_rad_per_m = 1.0;  ///< cost = worst angle + this x width: narrower wins near-ties
+};
+
+struct CentreLine {
+  bool found = false;
+  Vec3 direction = Vec3::UnitX();          ///< from the first contact to the second
+  std::array<Vec3, 2> contacts{Vec3::Zero(), Vec3::Zero()};  ///< on the line, at the cross-section's extent along it
+  std::array<Vec3, 2> normals{Vec3::Zero(), Vec3::Zero()};   ///< outward unit normals of the cross-section's hull there
+  double worst_angle_rad = 0;              ///< the larger angle between the line and a normal
+  double narrowest_m = 0;                  ///< the narrowest line not too steep, kept or not (0: none)
+};
+
+/// The most antipodal line through `centre` inside the cutting plane (normal
+/// `axis`); `cut` is the cutting cloud. The search starts at `first_direction`
+/// (the paper's rule), which wins ties. Without a table, the cross-section is
+/// the cutting cloud alone and nothing limits the tilt.
+CentreLine best_centre_line(const std::vector<Vec3>& points, const std::vector<std::uint32_t>& cut,
+                            const Vec3& centre, const Vec3& axis, const Vec3& first_direction,
+                            const std::optional<Plane>& table, const CentreLineSettings& settings);
+
+}  // namespace geograsp

@@ -1,0 +1,146 @@
+#include "core/clusters.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "kernels/parallel.hpp"
+#include "kernels/spatial_grid.hpp"
+
+namespace geograsp {
+namespace {
+
+constexpr std::size_t kCellsPerThread = 500;  // fewer: a thread costs more than it saves
+
+struct DisjointSets {
+  std::vector<std::uint32_t> parent;
+  explicit DisjointSets(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
+  std::uint32_t find(std::uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+  bool unite(std::uint32_t a, std::uint32_t b) {
+    a = find(a), b = find(b);
+    if (a == b) return false;
+    if (a > b) std::swap(a, b);
+    parent[b] = a;
+    return true;
+  }
+};
+
+}  // namespace
+
+std::vector<std::vector<std::uint32_t>> euclidean_clusters(const std::vector<Vec3>& points,
+                                                           const std::vector<std::uint32_t>& candidates,
+                                                           const ClusterSettings& s, int threads) {
+  std::vector<std::vector<std::uint32_t>> clusters;
+  if (candidates.empty()) return clusters;
+  const float tol = float(s.tolerance_m);
+  const float tol2 = tol * tol;
+  // Cells small enough that any two points of one cell are closer than the
+  // tolerance: each cell is connected by itself, and two cells are joined as
+  // soon as one pair of their points is.
+  const float cell = tol / std::sqrt(3.0f) * 0.999f;
+  const detail::SpatialGrid grid(points, candidates, cell);
+
+  // Neighbour columns within reach (two cells per axis), one of each +/- pair,
+  // each with the reach in z: the cells whose gap to a cell is below the tolerance.
+  struct ColumnOffset {
+    int dx, dy, dz_min, dz_max;
+  };
+  std::vector<ColumnOffset> offsets;
+  for (int dx = 0; dx <= 2; ++dx)
+    for (int dy = dx == 0 ? 0 : -2; dy <= 2; ++dy) {
+      const float gx = float(std::max(dx - 1, 0)), gy = float(std::max(std::abs(dy) - 1, 0));
+      int reach = -1;  // the largest |dz| within reach
+      for (int dz = 0; dz <= 2; ++dz) {
+        const float gz = float(std::max(dz - 1, 0));
+        if ((gx * gx + gy * gy + gz * gz) * cell * cell < tol2) reach = dz;
+      }
+      if (reach < 0) continue;
+      // The cell's own column: only the cells above it (the pair's other half is the cell below's).
+      if (dx == 0 && dy == 0)
+        offsets.push_back({0, 0, 1, reach});
+      else
+        offsets.push_back({dx, dy, -reach, reach});
+    }
+
+  // Bounds of each cell's points: cells whose points are too far apart are
+  // skipped without comparing pairs (coincident points cost nothing).
+  std::vector<std::pair<Vec3, Vec3>> bounds(grid.cell_count());
+  for (std::size_t c = 0; c < grid.cell_count(); ++c) {
+    Vec3 lo = grid.point(grid.begin(c)), hi = lo;
+    for (std::uint32_t i = grid.begin(c); i < grid.end(c); ++i)
+      lo = lo.cwiseMin(grid.point(i)), hi = hi.cwiseMax(grid.point(i));
+    bounds[c] = {lo, hi};
+  }
+  auto box_gap2 = [&](std::size_t a, std::size_t b) {
+    const Vec3 gap = (bounds[b].first - bounds[a].second).cwiseMax(bounds[a].first - bounds[b].second).cwiseMax(0.0f);
+    return gap.squaredNorm();
+  };
+
+  // Join neighbouring cells with a pair of points within the tolerance; with
+  // threads, each takes a contiguous share of the cells with its own sets, and
+  // the shares' sets are merged: the components are the same.
+  const auto join = [&](std::size_t first, std::size_t last, DisjointSets& sets) {
+    for (std::size_t a = first; a < last; ++a) {
+      const auto& ca = grid.cell_coords(a);
+      for (const ColumnOffset& o : offsets) {
+        const auto [column_begin, column_end] = grid.column(ca[0] + o.dx, ca[1] + o.dy);
+        for (std::uint32_t k = column_begin; k < column_end; ++k) {  // the column's cells, in ascending z
+          const std::uint32_t b = grid.column_cell(k);
+          const std::int64_t dz = std::int64_t(grid.cell_coords(b)[2]) - ca[2];
+          if (dz < o.dz_min) continue;
+          if (dz > o.dz_max) break;
+          if (sets.find(std::uint32_t(a)) == sets.find(b) || box_gap2(a, b) >= tol2) continue;
+          bool joined = false;
+          for (std::uint32_t i = grid.begin(a); i < grid.end(a) && !joined; ++i)
+            for (std::uint32_t j = grid.begin(b); j < grid.end(b); ++j)
+              if ((grid.point(i) - grid.point(j)).squaredNorm() < tol2) {
+                joined = true;
+                break;
+              }
+          if (joined) sets.unite(std::uint32_t(a), b);
+        }
+      }
+    }
+  };
+  const std::size_t cells = grid.cell_count();
+  const std::size_t shares = detail::share_count(cells, kCellsPerThread, threads);
+  std::vector<DisjointSets> share_sets(shares, DisjointSets(cells));
+  detail::parallel_for(shares, int(shares),
+                       [&](std::size_t t) { join(cells * t / shares, cells * (t + 1) / shares, share_sets[t]); });
+  DisjointSets& sets = share_sets[0];
+  for (std::size_t t = 1; t < shares; ++t)
+    for (std::size_t c = 0; c < cells; ++c) sets.unite(std::uint32_t(c), share_sets[t].find(std::uint32_t(c)));
+
+  // Members by root cell, in candidate order.
+  std::vector<std::int64_t> cluster_of(grid.cell_count(), -1);
+  std::vector<std::size_t> sizes;
+  for (std::size_t c = 0; c < grid.cell_count(); ++c) {
+    const std::uint32_t root = sets.find(std::uint32_t(c));
+    if (cluster_of[root] < 0) cluster_of[root] = std::int64_t(sizes.size()), sizes.push_back(0);
+    cluster_of[c] = cluster_of[root];
+    sizes[std::size_t(cluster_of[c])] += grid.end(c) - grid.begin(c);
+  }
+  std::vector<std::int64_t> cluster_of_member(candidates.size());
+  for (std::size_t c = 0; c < grid.cell_count(); ++c)
+    for (std::uint32_t sl = grid.begin(c); sl < grid.end(c); ++sl) cluster_of_member[grid.member(sl)] = cluster_of[c];
+  std::vector<std::int64_t> kept(sizes.size(), -1);
+  for (std::size_t k = 0; k < sizes.size(); ++k)
+    if (std::int64_t(sizes[k]) >= s.min_points && std::int64_t(sizes[k]) <= s.max_points) {
+      kept[k] = std::int64_t(clusters.size());
+      clusters.emplace_back().reserve(sizes[k]);
+    }
+  for (std::size_t m = 0; m < candidates.size(); ++m)
+    if (kept[std::size_t(cluster_of_member[m])] >= 0)
+      clusters[std::size_t(kept[std::size_t(cluster_of_member[m])])].push_back(candidates[m]);
+  if (!std::is_sorted(candidates.begin(), candidates.end()))
+    for (auto& members : clusters) std::sort(members.begin(), members.end());
+  std::sort(clusters.begin(), clusters.end(), [](const auto& x, const auto& y) {
+    return x.size() != y.size() ? x.size() > y.size() : x.front() < y.front();
+  });
+  return clusters;
+}
+
+}  // namespace geograsp

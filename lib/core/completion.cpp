@@ -1,0 +1,132 @@
+#include "core/completion.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace geograsp {
+
+ViewDepth::ViewDepth(const std::vector<Vec3>& pts, float cell_rad) : cell_(cell_rad) {
+  float u_lo = std::numeric_limits<float>::max(), v_lo = u_lo, u_hi = -u_lo, v_hi = -u_lo;
+  for (const Vec3& p : pts) {
+    if (!is_finite(p) || !(p.z() > 0.05f)) continue;
+    const float u = p.x() / p.z(), v = p.y() / p.z();
+    u_lo = std::min(u_lo, u), u_hi = std::max(u_hi, u), v_lo = std::min(v_lo, v), v_hi = std::max(v_hi, v);
+  }
+  // Directions beyond +-2 (63 degrees off the axis) are no camera's: clamp the grid's size.
+  u_lo = std::clamp(u_lo, -2.0f, 2.0f), v_lo = std::clamp(v_lo, -2.0f, 2.0f);
+  u_hi = std::clamp(u_hi, -2.0f, 2.0f), v_hi = std::clamp(v_hi, -2.0f, 2.0f);
+  if (!(u_hi >= u_lo && v_hi >= v_lo)) return;  // no point, or none inside those directions
+  u0_ = u_lo, v0_ = v_lo;
+  width_ = int((u_hi - u_lo) / cell_) + 1, height_ = int((v_hi - v_lo) / cell_) + 1;
+  cells_.assign(std::size_t(width_) * std::size_t(height_), -1.0f);
+  for (const Vec3& p : pts) {
+    if (!is_finite(p) || !(p.z() > 0.05f)) continue;
+    // Checked as floats: a point far outside the grid does not fit an int (found by fuzzing).
+    const float fu = (p.x() / p.z() - u0_) / cell_, fv = (p.y() / p.z() - v0_) / cell_;
+    if (!(fu >= 0 && fv >= 0 && fu < float(width_) && fv < float(height_))) continue;
+    const int cu = int(fu), cv = int(fv);
+    float& z = cells_[std::size_t(cv) * std::size_t(width_) + std::size_t(cu)];
+    if (z < 0 || p.z() < z) z = p.z();
+  }
+}
+
+float ViewDepth::nearest_z(const Vec3& p) const {
+  if (cells_.empty() || !(p.z() > 0.05f)) return -1.0f;
+  const float fu = (p.x() / p.z() - u0_) / cell_, fv = (p.y() / p.z() - v0_) / cell_;
+  if (!(fu >= 0 && fv >= 0 && fu < float(width_) && fv < float(height_))) return -1.0f;
+  return cells_[std::size_t(int(fv)) * std::size_t(width_) + std::size_t(int(fu))];
+}
+
+namespace {
+
+Vec3 mirror(const Vec3& p, const Vec3& n, float offset) {
+  return p - 2.0f * (n.dot(p) + offset) * n;
+}
+
+// Share of (a sample of) the mirrored points that the view contradicts; the
+// count stops once the share exceeds `stop` (the caller's best so far: the
+// result then only needs to be worse than it).
+double contradiction(const std::vector<Vec3>& sample, const Vec3& n, float offset, const ViewDepth& view,
+                     float tolerance, double stop) {
+  if (sample.empty()) return 1.0;
+  const double size = double(sample.size());
+  // In whole points: a share is a count over size, and a count above the best one's is worse.
+  const double most = std::round(std::min(stop, 1.0) * size);
+  std::size_t bad = 0;
+  for (const Vec3& p : sample) {
+    const Vec3 q = mirror(p, n, offset);
+    const float z = view.nearest_z(q);
+    if (z < 0 || z > q.z() + tolerance) {  // nothing measured there, or measured behind it: seen through
+      ++bad;
+      if (double(bad) > most) break;
+    }
+  }
+  return double(bad) / size;
+}
+
+}  // namespace
+
+Completion complete_by_symmetry(const std::vector<Vec3>& pts, const Vec3& c, const Vec3& table_normal,
+                                const ViewDepth& view, const SymmetrySettings& s) {
+  Completion out;
+  out.points = pts;
+  if (pts.empty() || view.empty()) return out;
+  const Vec3 up = table_normal.normalized();
+  // The horizontal direction away from the camera; none when looking straight down.
+  const Vec3 away = c - c.dot(up) * up;
+  if (away.norm() < 0.3f * c.norm()) return out;
+  const Vec3 h0 = away.normalized(), side = up.cross(h0);
+
+  // At most 400 points decide (every k-th: deterministic).
+  std::vector<Vec3> sample;
+  const std::size_t stride = std::max<std::size_t>(1, pts.size() / 400);
+  for (std::size_t i = 0; i < pts.size(); i += stride) sample.push_back(pts[i]);
+
+  const float tol = float(s.tolerance_m);
+  // The plane lies within the object's visible depth: an object is not deeper
+  // than twice what the camera sees of it along the view (its top or side
+  // shows that much), however well clutter behind it hides a mirrored copy.
+  float near = std::numeric_limits<float>::max(), far = -near;
+  for (const Vec3& p : pts) near = std::min(near, p.dot(h0)), far = std::max(far, p.dot(h0));
+  const double max_offset = std::min(s.max_offset_m, double(far - near));
+  // Too near the camera, the mirrored top and back stick out in front of the
+  // object; too far, the mirrored front floats where the camera saw the table.
+  // The plausible plane lies between: the least contradicted (angle, offset), on
+  // a coarse grid of offsets refined around its best.
+  double best = 2.0, best_t = -1;
+  const int steps = s.angle_step_rad > 0 ? int(std::floor(s.max_angle_rad / s.angle_step_rad + 1e-9)) : 0;
+  for (int k = -steps; k <= steps; ++k) {
+    const double a = k * s.angle_step_rad;
+    const Vec3 n = (float(std::cos(a)) * h0 + float(std::sin(a)) * side).normalized();
+    double angle_best = 2.0, angle_t = 0;
+    auto cost = [&](double t) { return contradiction(sample, n, -(n.dot(c) + float(t)), view, tol, angle_best); };
+    const double coarse = 0.01;
+    for (double t = 0; t <= max_offset + 1e-9; t += coarse) {
+      const double v = cost(t);
+      if (v <= angle_best) angle_best = v, angle_t = t;
+    }
+    const double around = angle_t;
+    for (double t = std::max(0.0, around - coarse); t <= std::min(max_offset, around + coarse) + 1e-9; t += 0.002) {
+      const double v = cost(t);
+      if (v <= angle_best) angle_best = v, angle_t = t;
+    }
+    // A tie goes to the plane nearest the view direction (k = 0 first, then +-1, ...).
+    const double penalised = angle_best + 0.002 * std::abs(k);
+    if (penalised < best) {
+      best = penalised;
+      best_t = angle_t;
+      out.plane.normal = n;
+      out.plane.offset = -(n.dot(c) + float(angle_t));
+      out.violations = angle_best;
+    }
+  }
+  if (best_t < 0 || out.violations > s.max_violations) return out;
+  out.mirrored = true;
+  out.offset_m = best_t;
+  out.points.reserve(2 * pts.size());
+  for (const Vec3& p : pts) out.points.push_back(mirror(p, out.plane.normal, out.plane.offset));
+  return out;
+}
+
+}  // namespace geograsp

@@ -1,0 +1,59 @@
+// Completing the hidden side of an object from symmetry (grasp.method =
+// completed; after Bohg et al., "Mind the gap - robotic grasping under
+// incomplete observation", ICRA 2011). A single view sees the front of an
+// object; its centroid lies in front of the true centre and the contacts the
+// paper's method picks sit on the visible face. The object is mirrored about a
+// plane perpendicular to the table, searched over angles about the table normal
+// and offsets away from the camera; a hypothesis is plausible while the
+// mirrored points stay hidden, i.e. behind what the camera measured along their
+// rays (a mirrored point in front of a measured surface, or where nothing was
+// measured, contradicts the view).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "core/geometry.hpp"
+
+namespace geograsp {
+
+/// What the camera measured along each direction: the nearest depth (z) per
+/// cell of a grid over the image plane (x / z, y / z), built once per scene.
+class ViewDepth {
+ public:
+  ViewDepth() = default;
+  ViewDepth(const std::vector<Vec3>& points_camera, float cell_rad);
+  bool empty() const { return cells_.empty(); }
+  /// Nearest measured z along the ray through p (camera frame), or a negative value: nothing measured.
+  float nearest_z(const Vec3& p) const;
+
+ private:
+  float cell_ = 0.003f, u0_ = 0, v0_ = 0;
+  int width_ = 0, height_ = 0;
+  std::vector<float> cells_;
+};
+
+struct SymmetrySettings {
+  double max_angle_rad = 1.05;   ///< plane normals searched within this of the horizontal view direction
+  double angle_step_rad = 0.175;
+  double max_offset_m = 0.15;    ///< plane offsets searched from the visible centroid away from the camera
+  double tolerance_m = 0.01;     ///< a mirrored point this far in front of the measured depth contradicts it
+  double max_violations = 0.10;  ///< share of mirrored points allowed to contradict the view
+};
+
+struct Completion {
+  bool mirrored = false;          ///< false: the object is kept as seen (a top view, or no plausible plane)
+  Plane plane;                    ///< the mirror plane (camera frame)
+  double offset_m = 0;            ///< from the visible centroid along the plane normal
+  double violations = 0;          ///< share of mirrored points that contradict the view
+  std::vector<Vec3> points;       ///< the points as seen, then their mirror images
+};
+
+/// Mirrors `points` (camera frame) about the most plausible vertical plane:
+/// among the hypotheses whose mirrored points contradict `view` at most
+/// max_violations of the time, the least contradicted. `centroid` is the
+/// points' own (ObjectAxis::centroid): the planes are offset from it.
+Completion complete_by_symmetry(const std::vector<Vec3>& points, const Vec3& centroid, const Vec3& table_normal,
+                                const ViewDepth& view, const SymmetrySettings& settings);
+
+}  // namespace geograsp

@@ -1,0 +1,358 @@
+#include "geograsp/pipeline.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "core/centre_line.hpp"
+#include "core/clusters.hpp"
+#include "core/completion.hpp"
+#include "core/crop.hpp"
+#include "core/grasping_areas.hpp"
+#include "core/object_axis.hpp"
+#include "core/outliers.hpp"
+#include "core/ranking.hpp"
+#include "core/surface.hpp"
+#include "core/table.hpp"
+#include "kernels/parallel.hpp"
+#include "pipeline/grasp_object.hpp"
+#include "robot/arm.hpp"
+#include "robot/hand_pose.hpp"
+
+namespace geograsp {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+std::string fmt_m(double v) {
+  std::ostringstream o;
+  o.precision(3);
+  o << std::fixed << v << " m";
+  return o.str();
+}
+
+// Candidates of one grasping area: voxel representatives with their surface,
+// estimated from the object points near the area.
+std::vector<Candidate> area_candidates(const std::vector<Vec3>& pts, const Vec3& center, float radius,
+                                       const GraspSettings& s, std::size_t& area_points) {
+  // The points that normals may need, then the area itself among them.
+  const std::vector<std::uint32_t> pool = sphere_points(pts, center, radius + float(s.normal_radius_m));
+  std::vector<std::uint32_t> area;
+  for (std::uint32_t i : pool)
+    if ((pts[i] - center).squaredNorm() <= radius * radius) area.push_back(i);
+  area_points = area.size();
+  const float leaf = float(s.voxel_factor * s.fingertip_width_m);
+  const std::vector<std::uint32_t> reps = voxel_representatives(pts, area, leaf);
+  std::vector<Candidate> out;
+  out.reserve(reps.size());
+  for (std::uint32_t i : reps) out.push_back({pts[i], estimate_surface(pts, pool, pts[i], float(s.normal_radius_m))});
+  return out;
+}
+
+Grasp make_grasp(const Candidate& a, const Candidate& b, const PairScore& score, bool fallback) {
+  Grasp g;
+  g.contacts = {a.point, b.point};
+  g.normals = {a.surface.normal, b.surface.normal};
+  g.curvatures = {a.surface.curvature, b.surface.curvature};
+  g.width_m = double((b.point - a.point).norm());
+  g.score = score;
+  g.fallback = fallback;
+  return g;
+}
+
+CentreLineSettings line_settings(const GraspSettings& s, const SceneView& scene) {
+  CentreLineSettings l;
+  l.directions = s.line_directions;
+  l.normal_window_m = s.line_normal_window_m;
+  l.max_tilt_rad = s.line_max_tilt_rad;
+  l.width_weight_rad_per_m = s.line_width_weight_rad_per_m;
+  l.max_width_m = s.max_amplitude_m;
+  l.tip_radius_m = scene.tip_radius_m;
+  return l;
+}
+
+// The line's contacts as a grasp: normals turned towards the camera like the
+// paper's, and equation (1) with the hull's terms (the contacts lie on gamma,
+// on flat hull faces: d = 0, curvature 0).
+Grasp line_grasp(const CentreLine& line, const Plane& gamma, const GraspSettings& s) {
+  Grasp g;
+  g.contacts = line.contacts;
+  g.width_m = double((line.contacts[1] - line.contacts[0]).norm());
+  const Eigen::Vector3d w = line.direction.cast<double>().normalized();
+  std::array<double, 2> cos_alpha{};
+  for (int i = 0; i < 2; ++i) {
+    g.normals[i] = line.normals[i].dot(line.contacts[i]) > 0 ? Vec3(-line.normals[i]) : line.normals[i];
+    cos_alpha[i] = std::abs(w.dot(g.normals[i].cast<double>()));
+  }
+  g.score = score({0, 0}, {0, 0}, cos_alpha, std::abs(w.dot(gamma.normal.cast<double>())), s.w1, s.w2);
+  return g;
+}
+
+}  // namespace
+
+const char* to_string(ObjectStatus s) {
+  switch (s) {
+    case ObjectStatus::ok: return "ok";
+    case ObjectStatus::no_valid_pair: return "no_valid_pair";
+    case ObjectStatus::too_wide: return "too_wide";
+    case ObjectStatus::too_few_points: return "too_few_points";
+    case ObjectStatus::empty_cutting_cloud: return "empty_cutting_cloud";
+    case ObjectStatus::degenerate: return "degenerate";
+  }
+  return "unknown";
+}
+
+ObjectResult grasp_object(const std::vector<Vec3>& raw, const Vec3& table_normal, const GraspSettings& s,
+                          int threads, const SceneView& scene) {
+  const auto t0 = Clock::now();
+  ObjectResult o;
+  auto finish = [&](ObjectStatus status, std::string message) {
+    o.status = status;
+    o.message = std::move(message);
+    o.time_ms = ms_since(t0);
+    return o;
+  };
+
+  // 4. Outlier removal, centroid c and main axis v, cutting plane gamma and cutting cloud D.
+  std::vector<Vec3> pts;
+  for (std::uint32_t i : remove_statistical_outliers(raw, std::size_t(s.outlier_neighbours), s.outlier_stddev, threads))
+    pts.push_back(raw[i]);
+  o.filtered_points = pts.size();
+  if (std::int64_t(pts.size()) < s.min_object_points)
+    return finish(ObjectStatus::too_few_points, std::to_string(pts.size()) +
+                                                    " points after outlier removal, fewer than " +
+                                                    std::to_string(s.min_object_points));
+  o.axis = object_axis(pts, table_normal);
+  o.distance_to_camera_m = double(o.axis.centroid.norm());  // of the points as seen
+  // Ours (grasp.method = completed): the hidden side mirrored from the visible one.
+  const bool completed = s.method == "completed";
+  // Only above a table the view can rule planes out and "vertical" means anything.
+  if (completed && scene.view && scene.table) {
+    const SymmetrySettings mirror{s.mirror_max_angle_rad, s.mirror_angle_step_rad, s.mirror_max_offset_m,
+                                  s.mirror_tolerance_m, s.mirror_max_violations};
+    Completion c = complete_by_symmetry(pts, o.axis.centroid, table_normal, *scene.view, mirror);
+    o.completion = {c.mirrored, c.offset_m, c.violations};
+    pts = std::move(c.points);
+    if (c.mirrored) o.axis = object_axis(pts, table_normal);
+    // The object stands on the table: its centre is half way up (the view sees
+    // its top, not its bottom).
+    float top = 0;
+    for (const Vec3& p : pts) top = std::max(top, scene.table->signed_distance(p));
+    o.axis.centroid -= (scene.table->signed_distance(o.axis.centroid) - 0.5f * top) * scene.table->normal;
+  }
+  if (o.axis.degenerate) return finish(ObjectStatus::degenerate, "all points coincide");
+  const Plane gamma = cutting_plane(o.axis.centroid, o.axis.axis);
+  const std::vector<std::uint32_t> cut = cutting_cloud(pts, gamma, float(s.cutting_plane_distance_m));
+  o.cutting_points = cut.size();
+  if (cut.empty())
+    return finish(ObjectStatus::empty_cutting_cloud,
+                  "no point within " + fmt_m(s.cutting_plane_distance_m) + " of the cutting plane");
+
+  // 5. The geometric rules give the initial points p1, p2.
+  std::string no_line;  // completed: why no line through the centre was kept
+  o.initial = initial_points(pts, cut, o.axis.axis, table_normal, float(s.top_view_cos));
+  if (completed && scene.table) {
+    // 5-9, ours: the most antipodal line through the centre of the completed
+    // cross-section (centre_line.hpp); its contacts are the grasp.
+    const CentreLine line =
+        best_centre_line(pts, cut, o.axis.centroid, o.axis.axis, o.initial.direction, scene.table, line_settings(s, scene));
+    if (line.found) {
+      o.has_initial = true;
+      o.initial.direction = line.direction;
+      o.initial_points = line.contacts;
+      o.object_width_m = double((line.contacts[1] - line.contacts[0]).norm());
+      o.grasps.push_back(line_grasp(line, gamma, s));
+      return finish(ObjectStatus::ok, "");
+    }
+    // No line fits the hand above the table: the paper's stages, with the completed method's filters.
+    if (line.narrowest_m > s.max_amplitude_m)
+      no_line = "every line through the centre is wider than " + fmt_m(s.max_amplitude_m) + " (narrowest " +
+                fmt_m(line.narrowest_m) + "); ";
+  }
+  o.has_initial = true;
+  const Vec3 p1 = pts[o.initial.first], p2 = pts[o.initial.second];
+  o.initial_points = {p1, p2};
+  o.object_width_m = double((p2 - p1).norm());
+  if (!(o.object_width_m > 1e-6))
+    return finish(ObjectStatus::degenerate, "the initial points coincide: no width along the grasp direction");
+
+  // 6-8. Grasping areas Q1, Q2, voxelized, with normals and curvatures.
+  const float r = area_radius(float(o.object_width_m), float(s.fingertip_width_m), float(s.area_radius_factor),
+                              float(s.area_shrink));
+  o.area_radius_m = r;
+  const std::vector<Candidate> q1 = area_candidates(pts, p1, r, s, o.area_points[0]);
+  const std::vector<Candidate> q2 = area_candidates(pts, p2, r, s, o.area_points[1]);
+  o.candidates = {q1.size(), q2.size()};
+
+  // 9. Ranking with equation (1).
+  RankingOptions options;
+  options.w1 = s.w1, options.w2 = s.w2, options.max_amplitude_m = s.max_amplitude_m;
+  options.top_k = std::size_t(s.top_k);
+  options.original_filters = s.original_filters || s.method == "original";
+  if (completed && scene.table) {
+    options.closure_max_angle_rad = std::atan(s.closure_mu);
+    options.centre_max_distance_m = s.centre_max_distance_m;
+    options.table = scene.table;
+    options.min_contact_height_m = s.min_contact_height_m;
+  }
+  options.centroid = o.axis.centroid, options.p1 = p1, options.p2 = p2;
+  const Ranking ranking = rank_pairs(q1, q2, gamma, options);
+  o.pairs_evaluated = ranking.evaluated;
+  o.pairs_too_wide = ranking.too_wide;
+  for (const RankedPair& p : ranking.best) o.grasps.push_back(make_grasp(q1[p.first], q2[p.second], p.score, false));
+  if (!o.grasps.empty()) return finish(ObjectStatus::ok, "");
+  if (ranking.too_wide > 0 && ranking.evaluated == 0)
+    return finish(ObjectStatus::too_wide, no_line + "all " + std::to_string(ranking.too_wide) + " pairs are wider than " +
+                                              fmt_m(s.max_amplitude_m) + " (narrowest " + fmt_m(ranking.narrowest_m) +
+                                              ")");
+
+  // 10. No usable pair: the initial points, ranked like any pair.
+  const std::vector<std::uint32_t> all_near1 = sphere_points(pts, p1, float(s.normal_radius_m));
+  const std::vector<std::uint32_t> all_near2 = sphere_points(pts, p2, float(s.normal_radius_m));
+  const Candidate c1{p1, estimate_surface(pts, all_near1, p1, float(s.normal_radius_m))};
+  const Candidate c2{p2, estimate_surface(pts, all_near2, p2, float(s.normal_radius_m))};
+  PairScore score = score_pair(c1, c2, gamma, AreaScale::of(q1, gamma), AreaScale::of(q2, gamma), s.w1, s.w2);
+  o.grasps.push_back(make_grasp(c1, c2, score, true));
+  return finish(ObjectStatus::no_valid_pair,
+                std::string(ranking.filtered == 0 ? "no pair had a normal at both contacts"
+                            : completed       ? "no pair was in force closure near the centroid above the table"
+                                              : "every pair failed the original implementation's filters") +
+                    "; the grasp is the initial points p1, p2");
+}
+
+SceneResult compute_grasps(const Cloud& cloud, const CameraFrame& frame, const Settings& s) {
+  validate(s);  // settings edited in C++ are checked like a file's
+  const auto t_total = Clock::now();
+  SceneResult out;
+  out.frame = frame;
+  out.points = cloud.size();
+  out.labels.assign(cloud.size(), 0);
+  if (!frame.warning.empty()) out.warnings.push_back(frame.warning);
+
+  // Into the camera frame.
+  auto t = Clock::now();
+  out.points_camera = points_in_camera(cloud.points, frame);
+  const std::vector<Vec3>& pts = out.points_camera;
+  for (const Vec3& p : pts) out.finite_points += is_finite(p);
+  out.times.frame_ms = ms_since(t);
+
+  // 1. z-cut.
+  t = Clock::now();
+  out.cropped = crop(pts, s.crop);
+  const std::vector<std::uint32_t>& cropped = out.cropped;
+  out.cropped_points = cropped.size();
+  out.times.crop_ms = ms_since(t);
+  if (out.finite_points == 0)
+    out.warnings.push_back("the cloud has no finite point");
+  else if (cropped.empty())
+    out.warnings.push_back("no point lies inside the crop box; are the coordinates in metres?");
+
+  // 2. Table plane, and the points above it.
+  t = Clock::now();
+  std::vector<std::uint32_t> above;
+  out.table_normal =
+      Vec3(float(s.table.fallback_normal[0]), float(s.table.fallback_normal[1]), float(s.table.fallback_normal[2]))
+          .normalized();
+  if (frame.up_camera) out.table_normal = frame.up_camera->normalized();
+  if (s.table.enabled && !cropped.empty()) {
+    out.table = find_table(pts, cropped, s.table, frame.up_camera);
+    if (out.table.found) {
+      out.table_source = "ransac";
+      out.table_normal = out.table.plane.normal;
+      for (std::uint32_t i : out.table.inliers) out.labels[i] = 1;
+      above = above_plane(pts, cropped, out.table.plane, float(s.table.distance_threshold_m));
+    } else {
+      out.table_source = "fallback";
+      out.warnings.push_back("no table: " + out.table.reason + "; the whole cloud is one object");
+    }
+  } else {
+    out.table_source = s.table.enabled ? "fallback" : "disabled";
+  }
+  out.times.table_ms = ms_since(t);
+
+  // 3. Objects: Euclidean clusters above the table, or the whole cloud.
+  t = Clock::now();
+  std::vector<std::vector<std::uint32_t>> clusters;
+  if (out.table_source == "ransac")
+    clusters = euclidean_clusters(pts, above, s.cluster, int(s.compute.threads));
+  else if (!cropped.empty())
+    clusters.push_back(cropped);
+  out.times.clusters_ms = ms_since(t);
+
+  // 4-9. Each object (in parallel: objects are independent).
+  t = Clock::now();
+  SceneView scene;
+  ViewDepth view;
+  if (s.grasp.method == "completed") {
+    view = ViewDepth(pts, float(s.grasp.view_cell_rad));
+    scene.view = &view;
+    if (out.table.found) scene.table = out.table.plane;
+    scene.tip_radius_m = s.hand.tip_radius_m;
+  }
+  out.objects.resize(clusters.size());
+  // Threads to spare beyond one per object go into each object's outlier filter.
+  const int threads = detail::thread_count(int(s.compute.threads));
+  const int per_object = std::max(1, threads / int(std::max<std::size_t>(clusters.size(), 1)));
+  detail::parallel_for(clusters.size(), threads, [&](std::size_t k) {
+    std::vector<Vec3> object;
+    object.reserve(clusters[k].size());
+    for (std::uint32_t i : clusters[k]) object.push_back(pts[i]);
+    out.objects[k] = grasp_object(object, out.table_normal, s.grasp, per_object, scene);
+  });
+  for (std::size_t k = 0; k < clusters.size(); ++k) {
+    ObjectResult& o = out.objects[k];
+    o.id = int(k);
+    o.indices = std::move(clusters[k]);
+    for (std::uint32_t i : o.indices) out.labels[i] = std::uint32_t(2 + k);
+  }
+  out.times.objects_ms = ms_since(t);
+
+  // 10. Hand pose (paper, "Estimation of hand pose") and arm targets for every grasp.
+  t = Clock::now();
+  if (s.hand.enabled) {
+    const ArmModel arm = ArmModel::from(s.arm);
+    const Eigen::Isometry3d T_base_camera = to_isometry(s.arm.T_base_camera);
+    const Eigen::Isometry3d T_palm_flange = to_isometry(s.hand.T_flange_palm).inverse();
+    const IkOptions ik{s.arm.rest_rad, s.arm.psi_step_rad, s.arm.margin_weight};
+    std::vector<std::pair<ObjectResult*, Grasp*>> grasps;
+    for (ObjectResult& o : out.objects)
+      for (Grasp& g : o.grasps) grasps.emplace_back(&o, &g);
+    detail::parallel_for(grasps.size(), int(s.compute.threads), [&](std::size_t i) {
+      Grasp& g = *grasps[i].second;
+      const Vec3& axis = grasps[i].first->axis.axis;
+      if (s.grasp.method == "completed" && out.table.found) {
+        // Ours: the thumb on the contact that keeps the palm higher above the table.
+        const HandPose as_found = hand_pose(g.contacts, axis, out.table_normal, s.hand);
+        const HandPose swapped = hand_pose({g.contacts[1], g.contacts[0]}, axis, out.table_normal, s.hand);
+        if (palm_height_m(swapped, out.table.plane, s.hand) > palm_height_m(as_found, out.table.plane, s.hand) + 1e-6) {
+          std::swap(g.contacts[0], g.contacts[1]);
+          std::swap(g.normals[0], g.normals[1]);
+          std::swap(g.curvatures[0], g.curvatures[1]);
+        }
+      }
+      const HandPose& h = g.hand.emplace(hand_pose(g.contacts, axis, out.table_normal, s.hand));
+      if (!s.arm.enabled) return;
+      g.arm = plan_arm(arm,
+                       {T_base_camera * h.T_camera_pregrasp * T_palm_flange, T_base_camera * h.T_camera_palm * T_palm_flange,
+                        T_base_camera * h.T_camera_lift * T_palm_flange},
+                       ik);
+    });
+  }
+  out.times.targets_ms = ms_since(t);
+
+  // The paper's clear-the-table order: nearest object first.
+  for (const ObjectResult& o : out.objects)
+    if (!o.grasps.empty()) out.pick_order.push_back(o.id);
+  std::stable_sort(out.pick_order.begin(), out.pick_order.end(), [&](int a, int b) {
+    return out.objects[std::size_t(a)].distance_to_camera_m < out.objects[std::size_t(b)].distance_to_camera_m;
+  });
+  if (out.objects.empty() && !cropped.empty()) out.warnings.push_back("no object found above the table");
+  out.times.total_ms = ms_since(t_total);
+  return out;
+}
+
+}  // namespace geograsp

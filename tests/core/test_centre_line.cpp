@@ -1,0 +1,115 @@
+// The completed method's grasp line (centre_line.hpp) on constructed cross-sections:
+// the cutting cloud of a standing box, a lying cylinder seen from above, a
+// rotated box, and what must find no line (too wide, too low for the tips).
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "core/centre_line.hpp"
+
+using namespace geograsp;
+
+namespace {
+
+// z up; the table is z = 0.
+const Plane kTable{Vec3::UnitZ(), 0.0f};
+
+std::vector<std::uint32_t> all(const std::vector<Vec3>& p) {
+  std::vector<std::uint32_t> i(p.size());
+  for (std::uint32_t k = 0; k < i.size(); ++k) i[k] = k;
+  return i;
+}
+
+// The outline of a w x d rectangle at height z, turned by yaw about z, centred at (cx, cy), 1 mm apart.
+std::vector<Vec3> rectangle(float w, float d, float z, float yaw = 0, float cx = 0, float cy = 0) {
+  std::vector<Vec3> out;
+  const float c = std::cos(yaw), s = std::sin(yaw);
+  auto put = [&](float x, float y) { out.emplace_back(cx + c * x - s * y, cy + s * x + c * y, z); };
+  for (float x = -w / 2; x <= w / 2 + 1e-6f; x += 0.001f) put(x, -d / 2), put(x, d / 2);
+  for (float y = -d / 2; y <= d / 2 + 1e-6f; y += 0.001f) put(-w / 2, y), put(w / 2, y);
+  return out;
+}
+
+double angle_deg(const Vec3& a, const Vec3& b) {
+  return std::acos(std::min(1.0f, std::abs(a.normalized().dot(b.normalized())))) * 180.0 / M_PI;
+}
+
+}  // namespace
+
+TEST_CASE("centre line: a standing box is grasped across its narrow faces, through its centre", "[centre-line]") {
+  // A 60 x 100 mm box cut at 5 cm: the cutting plane is horizontal (axis z).
+  const std::vector<Vec3> pts = rectangle(0.06f, 0.10f, 0.05f);
+  const Vec3 c(0, 0, 0.05f);
+  const CentreLine l = best_centre_line(pts, all(pts), c, Vec3::UnitZ(), Vec3::UnitY(), kTable, {});
+  REQUIRE(l.found);
+  CHECK(angle_deg(l.direction, Vec3::UnitX()) < 1.0);  // across the 60 mm, not the 100 mm
+  CHECK((l.contacts[1] - l.contacts[0]).norm() == Approx(0.06).margin(0.002));
+  CHECK(l.worst_angle_rad < 0.02);
+  for (int i = 0; i < 2; ++i) CHECK(angle_deg(l.normals[i], Vec3::UnitX()) < 1.0);
+  // The outward normals point away from each other.
+  CHECK(l.normals[0].dot(l.normals[1]) < -0.99f);
+}
+
+TEST_CASE("centre line: a box turned 30 degrees is still grasped square to its faces", "[centre-line]") {
+  const float yaw = float(30 * M_PI / 180);
+  const std::vector<Vec3> pts = rectangle(0.06f, 0.10f, 0.05f, yaw);
+  const CentreLine l = best_centre_line(pts, all(pts), Vec3(0, 0, 0.05f), Vec3::UnitZ(), Vec3::UnitX(), kTable, {});
+  REQUIRE(l.found);
+  CHECK(angle_deg(l.direction, Vec3(std::cos(yaw), std::sin(yaw), 0)) < 1.0);
+  CHECK(l.worst_angle_rad < 0.02);
+}
+
+TEST_CASE("centre line: a lying cylinder seen from above is completed down to the table", "[centre-line]") {
+  // The upper 140 degrees of a 70 mm circle (all a camera above sees), in the
+  // plane x = 0 (axis x); centre 35 mm above the table.
+  const float r = 0.035f;
+  std::vector<Vec3> pts;
+  for (int k = 20; k <= 160; ++k) {
+    const float a = float(k * M_PI / 180);
+    pts.emplace_back(0.0f, r * std::cos(a), r + r * std::sin(a));
+  }
+  const Vec3 c(0, 0, r);
+  const CentreLine l = best_centre_line(pts, all(pts), c, Vec3::UnitX(), Vec3::UnitY(), kTable, {});
+  REQUIRE(l.found);
+  // Level, through the centre, across the full diameter (where the sides meet the
+  // dropped points), normals nearly horizontal (the 20 mm window takes in some of
+  // the arc above the vertical side): the fingers close on the equator.
+  CHECK(std::abs(l.direction.z()) < 0.01f);
+  for (const Vec3& p : l.contacts) CHECK(p.z() == Approx(r).margin(1e-4));
+  CHECK((l.contacts[1] - l.contacts[0]).norm() == Approx(2 * r * std::cos(float(20 * M_PI / 180))).margin(0.002));
+  CHECK(l.worst_angle_rad < std::atan(0.3));
+}
+
+TEST_CASE("centre line: nothing wider than the hand, nor so low that the tips hit the table", "[centre-line]") {
+  SECTION("a 200 mm square") {
+    const std::vector<Vec3> pts = rectangle(0.20f, 0.20f, 0.05f);
+    CHECK_FALSE(best_centre_line(pts, all(pts), Vec3(0, 0, 0.05f), Vec3::UnitZ(), Vec3::UnitX(), kTable, {}).found);
+  }
+  SECTION("a cross-section 8 mm above the table, fingertips of 12 mm") {
+    const std::vector<Vec3> pts = rectangle(0.06f, 0.10f, 0.008f);
+    CHECK_FALSE(best_centre_line(pts, all(pts), Vec3(0, 0, 0.008f), Vec3::UnitZ(), Vec3::UnitX(), kTable, {}).found);
+    // Without a table nothing is in the way.
+    CHECK(best_centre_line(pts, all(pts), Vec3(0, 0, 0.008f), Vec3::UnitZ(), Vec3::UnitX(), std::nullopt, {}).found);
+  }
+  SECTION("a vertical cross-section: steep lines are not searched") {
+    // A 60 mm wide, 30 mm tall rectangle in the plane x = 0 (axis x), bottom on the table.
+    std::vector<Vec3> pts;
+    for (const Vec3& p : rectangle(0.06f, 0.03f, 0.0f)) pts.emplace_back(0.0f, p.x(), 0.015f + p.y());
+    CentreLineSettings s;
+    const CentreLine l = best_centre_line(pts, all(pts), Vec3(0, 0, 0.015f), Vec3::UnitX(), Vec3::UnitY(), kTable, s);
+    REQUIRE(l.found);
+    CHECK(std::asin(std::abs(double(l.direction.z()))) <= s.max_tilt_rad + 1e-6);
+  }
+}
+
+TEST_CASE("centre line: a centre outside the cross-section uses the section's own centroid", "[centre-line]") {
+  // Only the front arc of a standing 80 mm cylinder (the mirror found no plane)
+  // and a centre 3 cm behind it.
+  std::vector<Vec3> pts;
+  for (int k = 200; k <= 340; ++k) {
+    const float a = float(k * M_PI / 180);
+    pts.emplace_back(0.04f * std::cos(a), 0.04f * std::sin(a), 0.05f);
+  }
+  const CentreLine l = best_centre_line(pts, all(pts), Vec3(0, 0.03f, 0.05f), Vec3::UnitZ(), Vec3::UnitX(), kTable, {});
+  REQUIRE(l.found);
+  for (const Vec3& p : l.contacts) CHECK(p.y() < 0.0f);  // on the arc's side, not behind it
+}

@@ -1,0 +1,202 @@
+// Hand poses: palm frames, fingertip targets, profiles; and the arm targets
+// of real scenes checked by forward kinematics written out here.
+#include <catch2/catch.hpp>
+#include <random>
+
+#include "robot/hand_pose.hpp"
+#include "geograsp/json.hpp"
+#include "robot/profiles.hpp"
+#include "geograsp/errors.hpp"
+#include "helpers.hpp"
+
+using namespace geograsp;
+using Eigen::Isometry3d;
+using Eigen::Vector3d;
+
+namespace {
+
+Settings with_profile(const std::string& name, const std::vector<std::string>& more = {}) {
+  Settings s;
+  apply_override(s, "hand.profile=" + name);
+  for (const auto& o : more) apply_override(s, o);
+  return s;
+}
+
+// Where closing the hand puts the tip surfaces, from the palm pose alone.
+std::array<Vector3d, 2> closed_tips(const Isometry3d& T, const HandSettings& h, double width) {
+  const Vector3d z = Vector3d::UnitZ();
+  if (h.kind == "parallel") {
+    const Vector3d c = h.tool_offset_m * Vector3d::UnitX();
+    return {T * (c - 0.5 * width * z), T * (c + 0.5 * width * z)};
+  }
+  const double w = width + 2 * h.tip_radius_m;  // between tip centres
+  Vector3d c = allegro_grasp_centre(w);
+  if (h.left) c.y() = -c.y();
+  const Vector3d thumb_centre = T * (c - 0.5 * w * z), finger_centre = T * (c + 0.5 * w * z);
+  return {thumb_centre + h.tip_radius_m * T.linear() * z, finger_centre - h.tip_radius_m * T.linear() * z};
+}
+
+}  // namespace
+
+TEST_CASE("palm frames are right-handed and put the tips on the contacts", "[hand]") {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-1, 1);
+  for (const std::string& profile : hand_profile_names()) {
+    for (const int fingers : {2, 3, 4}) {
+      Settings s = with_profile(profile);
+      if ((s.hand.kind == "parallel") != (fingers == 2)) continue;
+      s.hand.fingers = fingers;
+      for (int k = 0; k < 50; ++k) {
+        const Vec3 centre(0.3f * u(rng), 0.2f * u(rng), 0.7f + 0.2f * u(rng));
+        const Vec3 axis = Vec3(u(rng), u(rng), u(rng)).normalized();
+        Vec3 across = axis.cross(Vec3(u(rng), u(rng), u(rng))).normalized();
+        const double width = 0.02 + (s.grasp.max_amplitude_m - 0.02) * (k % 10) / 9.0;  // several widths
+        const std::array<Vec3, 2> contacts = {centre - 0.5f * float(width) * across, centre + 0.5f * float(width) * across};
+        const Vec3 normal = Vec3(0, -0.8f, -0.6f);
+        const HandPose h = hand_pose(contacts, axis, normal, s.hand);
+        const Eigen::Matrix3d R = h.T_camera_palm.linear();
+        CHECK((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-9);
+        CHECK(R.determinant() == Approx(1.0).margin(1e-9));
+        CHECK((R.col(2) - (contacts[1] - contacts[0]).cast<double>().normalized()).norm() < 1e-6);  // Z_H: q1 to q2
+        CHECK(std::abs(R.col(0).dot(axis.cast<double>())) < 1e-5);  // X_H across the axis
+        const Vector3d view = 0.5 * (contacts[0] + contacts[1]).cast<double>().normalized();
+        CHECK(R.col(0).dot(view.normalized() - normal.cast<double>().normalized()) >= 0);  // camera side, from above
+        const auto tips = closed_tips(h.T_camera_palm, s.hand, width);
+        CHECK((tips[0] - contacts[0].cast<double>()).norm() < 1e-3);
+        CHECK((tips[1] - contacts[1].cast<double>()).norm() < 1e-3);
+        // The reported targets: thumb (or pad 1) on q1, the finger(s) on or around q2.
+        Vector3d around_q2 = Vector3d::Zero();
+        int wrapping = 0;
+        for (const auto& [name, p] : h.fingertips) {
+          if (name == "thumb" || name == "pad_1") CHECK((p - contacts[0].cast<double>()).norm() < 1e-6);
+          if (name == "pad_2" || (name == "middle" && fingers == 4)) CHECK((p - contacts[1].cast<double>()).norm() < 1e-6);
+          if ((name == "index" || name == "middle") && fingers == 3) around_q2 += p, ++wrapping;
+        }
+        CHECK(h.fingertips.size() == std::size_t(fingers));
+        if (fingers == 3) CHECK((around_q2 / wrapping - contacts[1].cast<double>()).norm() < 1e-6);
+        // Pre-grasp 10 cm back along X_H, lift 15 cm up the table normal.
+        CHECK((h.T_camera_pregrasp.translation() - (h.T_camera_palm.translation() - 0.10 * R.col(0))).norm() < 1e-9);
+        CHECK((h.T_camera_lift.translation() - h.T_camera_palm.translation() - 0.15 * normal.cast<double>().normalized())
+                  .norm() < 1e-6);
+      }
+    }
+  }
+}
+
+TEST_CASE("the Allegro pre-shape stays within the joint limits across the aperture", "[hand]") {
+  const Settings s;
+  for (double width = 0.02; width <= s.grasp.max_amplitude_m + 1e-9; width += 0.005) {
+    const HandPose h = hand_pose({Vec3(0, 0, 0.7f), Vec3(float(width), 0, 0.7f)}, Vec3(0, -1, 0), Vec3(0, -1, 0), s.hand);
+    INFO("width " << width);
+    CHECK(h.joints_within_limits);
+    REQUIRE(h.joints_rad.size() == 3);
+    CHECK(h.joints_rad[1].second[0] == Approx(-0.1446));  // left hand: the spread of the paper's calibration
+  }
+  // Narrower than the calibration: clamped, and said so.
+  const HandPose tiny = hand_pose({Vec3(0, 0, 0.7f), Vec3(0.005f, 0, 0.7f)}, Vec3(0, -1, 0), Vec3(0, -1, 0), s.hand);
+  REQUIRE(tiny.notes.size() == 1);
+  CHECK_THAT(tiny.notes[0], Catch::Contains("calibrated pre-shape range"));
+}
+
+TEST_CASE("hand profiles: the shipped files are the built-in presets", "[hand][config]") {
+  std::vector<std::string> choices;
+  const Settings defaults;
+  for_each_param(defaults, [&](const char* key, const auto&, const ParamSpec& spec) {
+    if (std::string(key) == "hand.profile") choices = spec.choices;
+  });
+  auto sorted = [](std::vector<std::string> v) {
+    std::sort(v.begin(), v.end());
+    return v;
+  };
+  CHECK(sorted(choices) == sorted(hand_profile_names()));
+  for (const std::string& name : hand_profile_names()) {
+    const std::string path = test::source_path("config/hands/" + name + ".json");
+    const nlohmann::json file = nlohmann::json::parse(test::read_bytes(path), nullptr, false);
+    INFO(path);
+    CHECK(file == hand_profile(name));
+    // Selecting the profile by name or by file gives the same settings.
+    Settings by_name = with_profile(name), by_file;
+    apply_config_file(by_file, path);
+    by_file.hand.profile = name;
+    CHECK(to_json(by_name) == to_json(by_file));
+  }
+  // The default is the paper's hand, unchanged by selecting it again.
+  CHECK(to_json(with_profile("allegro-left")) == to_json(Settings{}));
+  CHECK(with_profile("robotiq-2f-85").grasp.max_amplitude_m == 0.085);
+  // A profile first, then the document's other values, whatever the order.
+  Settings s;
+  apply_config(s, nlohmann::json::parse(R"({"grasp": {"max_amplitude_m": 0.05}, "hand": {"profile": "franka-hand"}})"));
+  CHECK(s.grasp.max_amplitude_m == 0.05);
+  CHECK(s.hand.tool_offset_m == 0.1034);
+  CHECK_THROWS_WITH(apply_override(s, "hand.profile=shadow-hand"), Catch::Contains("allegro-left"));
+  CHECK_THROWS_WITH(apply_override(s, "hand.fingers=3"), Catch::Contains("parallel"));
+  // Naming a profile in C++ does not apply it: compute_grasps says so instead of using the Allegro's geometry.
+  Settings named;
+  named.hand.profile = "franka-hand";
+  CHECK_THROWS_WITH(validate(named), Catch::Contains("apply_override(settings, \"hand.profile=franka-hand\")"));
+  CHECK_THROWS_AS(compute_grasps(Cloud{}, CameraFrame{}, named), ConfigError);
+  named.hand.profile = "allegro-right";
+  CHECK_THROWS_WITH(validate(named), Catch::Contains("were not applied"));
+  CHECK_NOTHROW(validate(with_profile("allegro-right")));
+  CHECK_NOTHROW(validate(with_profile("franka-hand")));
+}
+
+namespace {
+
+Eigen::Matrix4d rows(const nlohmann::json& m) {
+  Eigen::Matrix4d T;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) T(r, c) = m[r][c].get<double>();
+  return T;
+}
+
+// The independent forward kinematics of tests/helpers.hpp, on the JSON's numbers.
+Eigen::Matrix4d fk(const nlohmann::json& lengths, const nlohmann::json& q) {
+  return test::pa10_forward(lengths.get<std::array<double, 4>>(), q.get<std::array<double, 7>>());
+}
+
+}  // namespace
+
+TEST_CASE("real scenes: every grasp's arm solution reproduces its palm pose", "[hand][arm][real]") {
+  const std::vector<std::pair<std::string, std::string>> scenes = {
+      {"osd_learn0.pcd", ""}, {"osd_learn20.pcd", ""}, {"osd_learn28.pcd", ""}, {"osd_learn33.pcd", ""},
+      {"osd_learn40.pcd", ""}, {"milk.pcd", ""}, {"gpd_table_mug.pcd", ""}, {"table_scene_mug_stereo_textured.pcd", ""},
+      {"haf_table1_zup.pcd", "config/haf-zup.json"}, {"haf_object1_zup.pcd", "config/haf-object-zup.json"}};
+  for (const auto& [name, config] : scenes) {
+    const test::Run run = test::run_file(test::sample(name), {"output.timings=false"}, config);
+    const nlohmann::json doc = scene_json(run.loaded, run.result, run.settings);
+    const Eigen::Matrix4d T_base_camera = rows(doc["transforms"]["T_base_camera"]);
+    const Eigen::Matrix4d T_flange_palm = rows(doc["transforms"]["T_flange_palm"]);
+    int reachable = 0, grasps = 0;
+    for (const auto& object : doc["objects"]) {
+      for (const auto& g : object["grasps"]) {
+        ++grasps;
+        const auto& hand = g["hand"];
+        REQUIRE(hand["fingertips"].contains("thumb"));
+        for (const char* target : {"pregrasp", "grasp", "lift"}) {
+          const auto& arm = g["arm"][target];
+          const Eigen::Matrix4d T_camera_palm =
+              rows(std::string(target) == "grasp" ? hand["T_camera_palm"] : hand[target]["T_camera_palm"]);
+          INFO(name << " object " << object["id"] << " " << target << ": " << arm.dump());
+          if (!arm["reachable"].get<bool>()) {
+            CHECK(!arm["reason"].get<std::string>().empty());
+            continue;
+          }
+          reachable += std::string(target) == "grasp";
+          const Eigen::Matrix4d want = T_base_camera * T_camera_palm;
+          const Eigen::Matrix4d got = fk(doc["arm_model"]["link_lengths_m"], arm["joints_rad"]) * T_flange_palm;
+          CHECK((got.block<3, 1>(0, 3) - want.block<3, 1>(0, 3)).norm() < 1e-3);
+          const Eigen::Matrix3d dR = got.block<3, 3>(0, 0).transpose() * want.block<3, 3>(0, 0);
+          CHECK(Eigen::AngleAxisd(dR).angle() * 180 / M_PI < 0.1);
+          for (std::size_t i = 0; i < 7; ++i) {
+            CHECK(arm["joints_rad"][i].get<double>() >= doc["arm_model"]["joint_limits_rad"][i][0].get<double>());
+            CHECK(arm["joints_rad"][i].get<double>() <= doc["arm_model"]["joint_limits_rad"][i][1].get<double>());
+          }
+        }
+      }
+    }
+    INFO(name << ": " << reachable << " of " << grasps << " grasps reachable");
+    CHECK(grasps > 0);
+    CHECK(reachable == grasps);  // the default camera pose puts the shipped scenes within reach
+  }
+}

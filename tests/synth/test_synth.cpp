@@ -1,0 +1,203 @@
+// The bundled object set's generator: determinism, the sensor model, meshes,
+// the ground truth, and the scorer's verdicts on constructed grasps.
+#include <catch2/catch.hpp>
+#include <filesystem>
+
+#include "synth/objects.hpp"
+#include "eval/truth.hpp"
+#include "helpers.hpp"
+
+using namespace geograsp;
+using namespace geograsp::synth;
+using Eigen::Vector3d;
+namespace fs = std::filesystem;
+
+TEST_CASE("synth: regenerating the bundled set gives byte-identical files", "[synth]") {
+  test::TempDir tmp;
+  fs::create_directory_symlink(test::source_path("data/samples/meshes"), tmp.file("meshes"));
+  for (const std::string set : {"objects", "scenes"}) {
+    const std::string cmd = std::string(GEOGRASP_SYNTH) + " " + set + " " + tmp.file(set) + " --meshes " +
+                            tmp.file("meshes") + " > /dev/null";
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    std::size_t files = 0;
+    for (const auto& e : fs::directory_iterator(test::source_path("data/samples/" + set))) {
+      const std::string name = e.path().filename().string();
+      INFO(set << "/" << name);
+      CHECK(test::read_bytes(e.path().string()) == test::read_bytes(tmp.file(set + "/" + name)));
+      ++files;
+    }
+    CHECK(std::distance(fs::directory_iterator(tmp.file(set)), fs::directory_iterator{}) == long(files));
+  }
+}
+
+TEST_CASE("synth: the sensor model's noise, quantization and dropouts", "[synth]") {
+  // A wall 0.8 m in front of the camera, then tilted 85 degrees.
+  ObjectModel wall{"wall", "box", Vector3d(2, 0.01, 2), {}, "", 1};
+  Shape s;
+  s.kind = ShapeKind::box;
+  s.size_m = Vector3d(2, 0.01, 2);
+  wall.parts = {s};
+  Camera cam;  // looks along world +z from the origin
+  Table none;
+  none.size_x_m = none.size_y_m = 0;
+  Placed p{&wall, Eigen::Isometry3d::Identity(), ""};
+  p.T_world_object.linear() = Eigen::AngleAxisd(M_PI / 2, Vector3d::UnitX()).toRotationMatrix();
+  p.T_world_object.translation() = Vector3d(0, 0, 0.805);  // front face at 0.8 m
+  Sensor sensor;
+  const Cloud cloud = render_scene(cam, {p}, none, sensor);
+  double sum = 0, sum2 = 0;
+  std::size_t n = 0;
+  for (const Vec3& q : cloud.points) {
+    if (!is_finite(q)) continue;
+    const double e = double(q.z()) - 0.8;
+    sum += e, sum2 += e * e, ++n;
+    const double disparity = 1.0 / double(q.z()) / sensor.quantization_m_per_m2;  // on the disparity grid
+    if (std::abs(disparity - std::round(disparity)) > 1e-3) FAIL_CHECK("depth " << q.z() << " off the grid");
+  }
+  REQUIRE(n > 250000);
+  const double sigma = std::sqrt(sum2 / double(n) - std::pow(sum / double(n), 2));
+  CHECK(sigma == Approx(sensor.noise_m_per_m2 * 0.64).epsilon(0.1));
+  // Another seed, other noise; the same seed, the same cloud.
+  Sensor other = sensor;
+  other.seed = 2;
+  CHECK(render_scene(cam, {p}, none, other).points != cloud.points);
+  CHECK(render_scene(cam, {p}, none, sensor).points == cloud.points);
+  // Grazing: tilted 75 degrees, the wall meets many rays at more than 80 degrees: no returns there.
+  p.T_world_object.linear() = Eigen::AngleAxisd(M_PI / 2 + 75 * M_PI / 180, Vector3d::UnitX()).toRotationMatrix();
+  const Vector3d normal = p.T_world_object.linear() * Vector3d::UnitY();
+  Sensor exact = sensor;
+  exact.enabled = false;
+  const Cloud all = render_scene(cam, {p}, none, exact), kept = render_scene(cam, {p}, none, sensor);
+  std::size_t grazing = 0, returned = 0;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    if (!is_finite(all.points[i])) continue;
+    const double angle = std::acos(std::abs(all.points[i].cast<double>().normalized().dot(normal)));
+    if (angle > sensor.grazing_max_rad + 0.01) grazing++, returned += is_finite(kept.points[i]);
+  }
+  CHECK(grazing > 5000);
+  CHECK(returned == 0);
+}
+
+TEST_CASE("synth: meshes ray-cast like the primitive they approximate", "[synth]") {
+  // A box as 12 triangles against the analytic box.
+  Mesh m;
+  const double hx = 0.05, hy = 0.03, hz = 0.08;
+  for (int i = 0; i < 8; ++i) m.vertices.push_back({i & 1 ? hx : -hx, i & 2 ? hy : -hy, i & 4 ? hz : -hz});
+  m.faces = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+             {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  m.build();
+  double volume = 0;
+  CHECK(m.volume_centroid(&volume).norm() < 1e-12);
+  CHECK(volume == Approx(8 * hx * hy * hz));
+  Shape mesh, box;
+  mesh.kind = ShapeKind::mesh, mesh.mesh = std::make_shared<Mesh>(m);
+  box.kind = ShapeKind::box, box.size_m = Vector3d(2 * hx, 2 * hy, 2 * hz);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int k = 0; k < 500; ++k) {
+    const Vector3d o = 0.5 * Vector3d(u(rng), u(rng), u(rng)).normalized();
+    const Vector3d d = (Vector3d(0.04 * u(rng), 0.02 * u(rng), 0.06 * u(rng)) - o).normalized();
+    Vector3d n1, n2;
+    const double t1 = intersect(mesh, o, d, &n1), t2 = intersect(box, o, d, &n2);
+    REQUIRE(t2 > 0);
+    CHECK(t1 == Approx(t2).margin(1e-9));
+    CHECK((n1 - n2).norm() < 1e-6);
+    const Vector3d p = o + 0.5 * t2 * d;  // outside, on the way in
+    CHECK(surface_distance(mesh, p) == Approx(surface_distance(box, p)).margin(1e-9));
+  }
+  // The shipped YCB meshes read, close, and have their centre of mass inside.
+  for (const ObjectModel& o : catalogue(test::source_path("data/samples/meshes"))) {
+    if (o.category != "mesh") continue;
+    double v = 0;
+    const Vector3d c = o.parts[0].mesh->volume_centroid(&v);
+    INFO(o.name);
+    CHECK(v > 0.2 * o.size_m.prod());
+    CHECK((c.cwiseAbs().array() < (o.size_m / 2).array()).all());
+  }
+}
+
+TEST_CASE("synth: the catalogue follows the paper's Table 1", "[synth]") {
+  const std::vector<ObjectModel> cat = catalogue("");
+  REQUIRE(cat.size() == 27);
+  std::map<std::string, int> poses;
+  for (const ObjectModel& o : cat) {
+    poses[o.category] += int(resting_poses(o).size());
+    // At rest on the table, above it.
+    for (const Pose& p : resting_poses(o)) CHECK(p.T_world_object.translation().z() > 0);
+  }
+  CHECK(poses["box"] == 6 * 8);
+  CHECK(poses["sphere"] == 2 * 2);
+  CHECK(poses["complex"] == 13 * 6);
+  const ObjectModel& soap = cat[7];
+  CHECK(soap.name == "soap");
+  CHECK(soap.parts[0].size_m.x() == Approx(0.087));  // elliptic: 87 x 60
+  CHECK(soap.parts[0].size_m.y() == Approx(0.060));
+  // The mug's centre of mass leans towards its handle; a box's is its centre.
+  const ObjectModel& mug = *std::find_if(cat.begin(), cat.end(), [](const ObjectModel& o) { return o.name == "mug"; });
+  CHECK(centre_of_mass(mug).x() > -0.006);
+  CHECK(centre_of_mass(cat[0]).norm() < 1e-3);
+}
+
+namespace {
+
+// A 6 x 8 x 10 cm box standing on the table, its truth file, and an object
+// whose best grasp is `q1`, `q2` (world coordinates, then into the camera frame).
+nlohmann::json verdict(const Vector3d& q1_world, const Vector3d& q2_world, double max_amplitude_m = 0.177) {
+  test::TempDir tmp;
+  ObjectModel box{"block", "box", Vector3d(0.06, 0.08, 0.10), {}, "", 1};
+  Shape s;
+  s.kind = ShapeKind::box, s.size_m = box.size_m;
+  box.parts = {s};
+  const Camera cam = side_camera({0, 0, 0.05}, 0.8, 0.7);
+  const std::vector<Placed> placed = {{&box, rest(box, Eigen::Matrix3d::Identity()), "standing"}};
+  Table table;
+  test::write_bytes(tmp.file("c.truth.json"), truth_json(cam, placed, table, Sensor{}, "").dump());
+  Cloud cloud;
+  cloud.points.assign(100, Vec3(0, 0, 1));
+  cloud.labels.assign(100, 2);
+  cloud.width = 100, cloud.height = 1;
+  SceneResult r;
+  ObjectResult o;
+  for (std::uint32_t i = 0; i < 100; ++i) o.indices.push_back(i);
+  const Eigen::Isometry3d T_camera_world = cam.T_world_camera.inverse();
+  Grasp g;
+  g.contacts = {(T_camera_world * q1_world).cast<float>(), (T_camera_world * q2_world).cast<float>()};
+  g.width_m = (q2_world - q1_world).norm();
+  o.grasps = {g};
+  r.objects = {o};
+  Settings settings;
+  settings.grasp.max_amplitude_m = max_amplitude_m;
+  const nlohmann::json t = score_against_truth(tmp.file("c.truth.json"), cloud, r, settings);
+  CHECK(t["objects"][0]["iou"] == 1.0);
+  return t["per_object"][0]["grasp"];
+}
+
+}  // namespace
+
+TEST_CASE("truth: the scorer's verdicts through a truth file and a camera pose", "[synth][truth]") {
+  // Box: x in [-0.03, 0.03], y in [-0.04, 0.04], z in [0, 0.10]; centre of mass (0, 0, 0.05).
+  const auto good = verdict({-0.03, 0, 0.05}, {0.03, 0, 0.05});
+  CHECK(good["success"] == true);
+  CHECK(good["contact_distance_m"][0].get<double>() < 1e-6);
+  CHECK(good["true_extent_m"].get<double>() == Approx(0.06).margin(1e-6));
+
+  CHECK(good["min_mu"] == 0.1);
+  CHECK(good["touch_points"][0][0].is_number());
+
+  const auto one_face = verdict({-0.01, -0.04, 0.05}, {0.01, -0.04, 0.05});  // both on the front face
+  CHECK(one_face["criteria"]["centre_of_mass"] == false);
+  CHECK(one_face["success"] == false);
+
+  const auto too_wide = verdict({-0.03, 0, 0.05}, {0.03, 0, 0.05}, 0.05);
+  CHECK(too_wide["criteria"]["fits"] == false);
+  CHECK(too_wide["criteria"]["force_closure"] == true);
+
+  const auto off_centre = verdict({-0.03, 0.035, 0.08}, {0.03, 0.035, 0.08});  // near a top corner, 4.4 cm off
+  CHECK(off_centre["criteria"]["centre_of_mass"] == false);
+  CHECK(off_centre["criteria"]["force_closure"] == true);
+
+  const auto on_table = verdict({-0.03, 0, 0.002}, {0.03, 0, 0.002});
+  CHECK(on_table["criteria"]["clear_of_table"] == false);
+  CHECK(on_table["criteria"]["force_closure"] == true);
+  CHECK(on_table["success"] == false);
+}
