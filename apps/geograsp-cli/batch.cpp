@@ -1,7 +1,7 @@
-// geograsp-cli batch and merge: many clouds to one JSON line each, a summary,
-// shards for clusters. Each line is written and flushed as its cloud finishes,
-// so a crash or Ctrl-C loses nothing finished.
-#include "batch.hpp"
+// geograsp-cli batch: many clouds to one JSON line each, a summary, shards for
+// clusters. Each line is written and flushed as its cloud finishes, so a crash
+// or Ctrl-C loses nothing finished.
+#include <CLI/CLI.hpp>
 
 #include <spdlog/spdlog.h>
 #include <unistd.h>
@@ -24,12 +24,22 @@
 #include "geograsp/errors.hpp"
 #include "geograsp/io.hpp"
 #include "geograsp/json.hpp"
-#include "report.hpp"
+#include "commands.hpp"
+#include "common.hpp"
+#include "summary.hpp"
 
 namespace cli {
 namespace {
 
 using nlohmann::json;
+
+struct BatchOptions {
+  std::vector<std::string> inputs;
+  SettingsOptions settings;
+  std::string output, summary, shard, reference, report;
+  int jobs = 1;
+  bool resume = false, quiet = false, verbose = false;
+};
 using Clock = std::chrono::steady_clock;
 
 std::atomic<int> g_signal{0};
@@ -130,82 +140,6 @@ class Progress {
   Clock::time_point start_ = Clock::now(), last_ = Clock::time_point{};
 };
 
-// The records already in a results file (complete lines only); the file is cut
-// after the last complete line so that appending continues cleanly.
-std::vector<json> read_existing(const std::string& path) {
-  std::vector<json> records;
-  if (!geograsp::is_regular_file(path)) return records;  // stdout, a device or a FIFO: nothing to read back
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return records;
-  std::string line;
-  std::streamoff good_end = 0, pos = 0;
-  std::size_t number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    const bool complete = !in.eof();  // a last line without '\n' was cut short: dropped
-    pos += std::streamoff(line.size()) + (complete ? 1 : 0);
-    if (!complete) break;
-    json j = json::parse(line, nullptr, false);
-    if (j.is_discarded() || !j.is_object())
-      throw geograsp::Error(path + ": line " + std::to_string(number) +
-                            " is not a geograsp record; not resuming into this file");
-    records.push_back(std::move(j));
-    good_end = pos;
-  }
-  in.close();
-  std::error_code ec;
-  if (std::filesystem::file_size(path, ec) != std::uintmax_t(good_end)) std::filesystem::resize_file(path, std::uintmax_t(good_end), ec);
-  if (ec) throw geograsp::Error(path + ": cannot truncate the partial last line: " + ec.message());
-  return records;
-}
-
-// The summary as the paper's Tables 1 and 3: one row per object name.
-std::string summary_table(const json& summary) {
-  std::ostringstream o;
-  const bool refs = summary["overall"].contains("reference");
-  o << std::left << std::setw(24) << "name" << std::right << std::setw(8) << "clouds" << std::setw(8) << "failed"
-    << std::setw(10) << "points" << std::setw(10) << "ms" << std::setw(9) << "rmse" << std::setw(8) << "rank"
-    << std::setw(8) << "ok";
-  if (refs) o << std::setw(8) << "ref" << std::setw(9) << "med_mm" << std::setw(9) << "p90_mm" << std::setw(8) << "<10mm";
-  o << "\n";
-  auto row = [&](const std::string& name, const json& s) {
-    o << std::left << std::setw(24) << (name.size() > 23 ? name.substr(0, 22) + "~" : name) << std::right
-      << std::setw(8) << s["clouds"].get<std::size_t>() << std::setw(8) << s["failures"].get<std::size_t>()
-      << std::setw(10) << cell(s["mean_points"], 0) << std::setw(10) << cell(s["mean_time_ms"], 2) << std::setw(9)
-      << cell(s["rmse_time_ms"], 2) << std::setw(8) << cell(s["mean_best_rank"], 2) << std::setw(8)
-      << cell(s["objects_ok_share"], 2);
-    if (refs) {
-      const json r = s.contains("reference") ? s["reference"] : json::object();
-      o << std::setw(8) << (r.contains("compared") ? std::to_string(r["compared"].get<std::size_t>()) : "-")
-        << std::setw(9) << cell(r.value("median_mm", json()), 1) << std::setw(9) << cell(r.value("p90_mm", json()), 1)
-        << std::setw(8) << cell(r.value("within_10mm", json()), 2);
-    }
-    o << "\n";
-  };
-  for (auto it = summary["by_name"].begin(); it != summary["by_name"].end(); ++it) row(it.key(), it.value());
-  row("(all)", summary["overall"]);
-  return o.str();
-}
-
-// `configuration` is "config" (batch: the whole configuration) or "config_id" (merge: its fingerprint).
-json summary_document(const geograsp::SummaryBuilder& builder, const char* configuration, const json& config,
-                      std::size_t inputs) {
-  json s = builder.summary();
-  s["schema"] = "geograsp-summary/1";
-  s["generator"] = {{"name", "geograsp"}, {"version", geograsp::kVersion}};
-  s["inputs"] = inputs;
-  s[configuration] = config;
-  return s;
-}
-
-// The HTML report of `records`, in index order.
-void write_report(const std::string& path, const json& summary, std::vector<json> records,
-                  const std::map<std::size_t, std::string>& thumbnails) {
-  std::stable_sort(records.begin(), records.end(),
-                   [](const json& a, const json& b) { return a.value("index", 0) < b.value("index", 0); });
-  geograsp::write_output(path, report_html(summary, records, thumbnails));
-}
-
 // Why a cloud's record has no grasp, in one line: no object (and the scene's
 // warnings: no table, nothing in the crop box, ...), or every object's status.
 std::string why_no_grasp(const json& rec) {
@@ -226,13 +160,6 @@ std::string why_no_grasp(const json& rec) {
   if (!warnings.empty()) text += "; " + warnings;
   return text;
 }
-
-void finish_summary(const json& summary, const std::string& path, bool quiet) {
-  if (!path.empty()) geograsp::write_output(path, pretty(summary));
-  if (!quiet) std::fprintf(stderr, "%s", summary_table(summary).c_str());
-}
-
-}  // namespace
 
 int run_batch(const BatchOptions& opt) {
   const SignalGuard signals;
@@ -420,63 +347,35 @@ int run_batch(const BatchOptions& opt) {
   return no_grasp ? kExitNoGrasp : kExitOk;
 }
 
-int run_merge(const MergeOptions& opt) {
-  geograsp::SummaryBuilder summary;
-  std::set<std::string> seen;
-  std::vector<std::pair<std::size_t, std::string>> lines;  // only with -o
-  std::vector<json> kept;                                   // only with --report
-  json config;
-  std::size_t records = 0, duplicates = 0;
-  for (const std::string& path : opt.results) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-      spdlog::error("{}: cannot open", path);
-      return kExitInput;
-    }
-    std::string line;
-    for (std::size_t n = 1; std::getline(in, line); ++n) {
-      if (line.empty()) continue;
-      const json r = json::parse(line, nullptr, false);
-      if (r.is_discarded() || !r.is_object() || !r.contains("input")) {
-        if (in.eof()) break;  // a last line cut short by a crash
-        spdlog::error("{}:{}: not a batch record", path, n);
-        return kExitInput;
-      }
-      const std::string key = r["input"].value("path", std::string());
-      if (!seen.insert(key).second) {
-        ++duplicates;
-        continue;
-      }
-      if (r.contains("config_id")) {
-        if (config.is_null()) config = r["config_id"];
-        if (r["config_id"] != config) {
-          spdlog::error("{}:{}: written with another configuration (config_id {}, first {})", path, n,
-                        r["config_id"].get<std::string>(), config.get<std::string>());
-          return kExitInput;
-        }
-      }
-      summary.add(r);
-      ++records;
-      if (!opt.output.empty()) lines.emplace_back(r.value("index", std::size_t(0)), line);
-      if (!opt.report.empty()) kept.push_back(r);
-    }
-  }
-  if (duplicates) spdlog::warn("{} duplicate records (same input path) skipped", duplicates);
-  try {
-    if (!opt.output.empty()) {
-      std::stable_sort(lines.begin(), lines.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-      std::string text;
-      for (const auto& l : lines) text += l.second + "\n";
-      geograsp::write_output(opt.output, text);
-    }
-    const json document = summary_document(summary, "config_id", config, records);
-    finish_summary(document, opt.summary, opt.quiet);
-    if (!opt.report.empty()) write_report(opt.report, document, std::move(kept), {});
-  } catch (const geograsp::Error& e) {
-    spdlog::error("{}", e.what());
-    return kExitInput;
-  }
-  return kExitOk;
+}  // namespace
+
+void setup_batch(CLI::App& app, int& status) {
+  auto opt = std::make_shared<BatchOptions>();
+  opt->jobs = int(std::max(1u, std::thread::hardware_concurrency()));
+  CLI::App* batch = app.add_subcommand(
+      "batch", "Score a dataset: one JSON line per cloud (written as each finishes), a summary, shards");
+  batch->add_option("INPUT", opt->inputs, "Clouds, directories (recursive *.pcd, *.ply) or manifests (.txt, .jsonl)")
+      ->required();
+  batch->add_option("-o,--output", opt->output, "Results, one JSON record per input (JSON Lines)")->required();
+  batch->add_option("--summary", opt->summary, "Write the summary (per object name and overall) here");
+  batch->add_option("--report", opt->report,
+                    "Write a self-contained HTML report: summary tables, time against size, rank and reference "
+                    "histograms, a thumbnail per cloud (the first render.report_thumbnails)");
+  batch->add_option("-j,--jobs", opt->jobs, "Clouds processed in parallel (default: the number of cores)")
+      ->check(CLI::Range(1, 1024));
+  batch->add_flag("--resume", opt->resume, "Skip inputs already in the results file and append the rest");
+  batch->add_option("--shard", opt->shard, "Process the K-th of N deterministic shares of the inputs (K/N, 1-based)");
+  batch->add_option("--reference", opt->reference,
+                    "File name beside each cloud holding the executed grasp (x1,y1,z1,x2,y2,z2 or JSON)");
+  add_settings_options(*batch, opt->settings,
+                       "auto: score each cloud against CLOUD.truth.json beside it, when there is one (truth.file)");
+  batch->add_flag("-v,--verbose", opt->verbose, "A log line per cloud");
+  batch->add_flag("-q,--quiet", opt->quiet, "No progress and no summary table; errors only");
+  batch->callback([opt, &status] {
+    if (opt->verbose) spdlog::set_level(spdlog::level::debug);
+    if (opt->quiet) spdlog::set_level(spdlog::level::err);
+    status = run_batch(*opt);
+  });
 }
 
 }  // namespace cli

@@ -1,8 +1,8 @@
 // geograsp-cli bench: per-stage medians on the shipped and bundled scenes, the
 // per-object cost, loading, and a scaling series (README, "Speed").
-#include "bench.hpp"
-
 #include <sys/resource.h>
+
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "commands.hpp"
+#include "common.hpp"
 #include "core/completion.hpp"
 #include "geograsp/errors.hpp"
 #include "geograsp/frames.hpp"
@@ -27,6 +29,13 @@ namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
+
+struct BenchOptions {
+  SettingsOptions settings;
+  std::string samples = "data/samples";
+  int repeat = 7;
+  int scale_threads = 1;
+};
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
@@ -82,8 +91,6 @@ std::vector<std::string> clouds_in(const std::string& dir) {
   std::sort(out.begin(), out.end());
   return out;
 }
-
-}  // namespace
 
 int run_bench(const BenchOptions& opt) {
   geograsp::Settings base;
@@ -207,6 +214,18 @@ int run_bench(const BenchOptions& opt) {
   }
   std::printf("\npeak resident memory of this run: %.1f MB\n", peak_rss_mb());
   return kExitOk;
+}
+
+}  // namespace
+
+void setup_bench(CLI::App& app, int& status) {
+  auto opt = std::make_shared<BenchOptions>();
+  CLI::App* bench = app.add_subcommand("bench", "Per-stage medians on the samples, per-object cost, scaling");
+  bench->add_option("--samples", opt->samples, "The samples folder (default data/samples)");
+  bench->add_option("--repeat", opt->repeat, "Runs per measurement (median)")->check(CLI::Range(1, 1000));
+  bench->add_option("--scale-threads", opt->scale_threads, "Threads for the scaling series")->check(CLI::Range(1, 64));
+  add_settings_options(*bench, opt->settings, nullptr);
+  bench->callback([opt, &status] { status = run_bench(*opt); });
 }
 
 }  // namespace cli

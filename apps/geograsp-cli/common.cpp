@@ -21,6 +21,19 @@ namespace cli {
 
 using nlohmann::json;
 
+void add_settings_options(CLI::App& sub, SettingsOptions& s, const char* truth_help) {
+  sub.add_option("-c,--config", s.config_file, "JSON configuration file (see config/default.json)");
+  if (truth_help) {
+    sub.add_option("--hand", s.hand,
+                   "Hand profile: allegro-left (default), allegro-right, robotiq-2f-85, robotiq-2f-140, "
+                   "franka-hand, or a profile file (config/hands/*.json); applied after -c, before --set");
+    sub.add_option("--arm", s.arm, "Arm geometry: pa10-7c (default) or pa10-mhi; applied after -c, before --set");
+    sub.add_option("--truth", s.truth, truth_help);
+  }
+  sub.add_option("--set", s.overrides, "Override one value: key=value (repeatable), e.g. grasp.top_k=3")
+      ->allow_extra_args(false);
+}
+
 geograsp::Settings load_settings(const SettingsOptions& opt) {
   geograsp::Settings settings;
   if (!opt.config_file.empty()) geograsp::apply_config_file(settings, opt.config_file);

@@ -2,6 +2,8 @@
 // one cloud from file to JSON document, and JSON text for people and diffs.
 #pragma once
 
+#include <CLI/CLI.hpp>
+
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -23,6 +25,10 @@ struct SettingsOptions {
   std::string config_file, hand, arm, truth;
   std::vector<std::string> overrides;
 };
+
+/// Adds -c, --set and, unless `truth_help` is null, --hand, --arm and --truth
+/// (whose help is `truth_help`) to a subcommand.
+void add_settings_options(CLI::App& sub, SettingsOptions& options, const char* truth_help);
 
 /// -c, then --hand, --arm and --truth, then each --set. Throws geograsp::ConfigError.
 geograsp::Settings load_settings(const SettingsOptions& options);
