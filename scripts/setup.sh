@@ -2,8 +2,9 @@
 # Shared by demo.sh and test.sh: installs the Debian 12 packages that are
 # missing, then configures and builds geograsp (Release) in build/.
 #   setup.sh runtime   what geograsp-cli needs
-#   setup.sh test      that, plus the test suite's PCL, Catch2, jsonschema, and
-#                      Chromium with PIL for the HTML report's screenshot check
+#   setup.sh test      that, plus the test suite's PCL, Catch2, jsonschema,
+#                      Chromium with PIL for the HTML report's screenshot check, and
+#                      the Python module's pybind11, numpy, pytest and Open3D
 #   setup.sh sanitize  the test set-up, built with AddressSanitizer and UBSan in build-asan/
 set -euo pipefail
 mode=${1:-runtime}
@@ -11,7 +12,8 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 
 packages=(cmake g++ make pkg-config libeigen3-dev libcli11-dev nlohmann-json3-dev libspdlog-dev liblzf-dev libcairo2-dev)
 if [ "$mode" = test ] || [ "$mode" = sanitize ]; then
-  packages+=(libpcl-dev catch2 python3-jsonschema chromium python3-pil)
+  packages+=(libpcl-dev catch2 python3-jsonschema chromium python3-pil
+             python3-dev pybind11-dev python3-numpy python3-pytest python3-open3d)
 fi
 
 missing=()
@@ -29,18 +31,18 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 
-tests=OFF
-[ "$mode" = test ] && tests=ON
+tests=OFF python=OFF
+[ "$mode" = test ] && tests=ON python=ON
 build="$root/build" flags=(-DCMAKE_BUILD_TYPE=Release)
 if [ "$mode" = sanitize ]; then
   # -O1: sanitizer reports stay readable and the build stays short.
-  tests=ON build="$root/build-asan" flags=(-DCMAKE_BUILD_TYPE=None "-DCMAKE_CXX_FLAGS=-O1" -DGEOGRASP_SANITIZE=ON)
+  tests=ON python=ON build="$root/build-asan" flags=(-DCMAKE_BUILD_TYPE=None "-DCMAKE_CXX_FLAGS=-O1" -DGEOGRASP_SANITIZE=ON)
 fi
 # The runtime set-up keeps a build that already has the tests (demo after test).
-[ "$mode" = runtime ] && grep -q '^GEOGRASP_BUILD_TESTS:BOOL=ON' "$root/build/CMakeCache.txt" 2>/dev/null && tests=ON
+[ "$mode" = runtime ] && grep -q '^GEOGRASP_BUILD_TESTS:BOOL=ON' "$root/build/CMakeCache.txt" 2>/dev/null && tests=ON python=ON
 log=$(mktemp)
 trap 'rm -f "$log"' EXIT
 # Quiet when it works, the whole log when it does not.
-cmake -S "$root" -B "$build" "${flags[@]}" -DGEOGRASP_BUILD_TESTS=$tests >"$log" 2>&1 ||
+cmake -S "$root" -B "$build" "${flags[@]}" -DGEOGRASP_BUILD_TESTS=$tests -DGEOGRASP_PYTHON=$python >"$log" 2>&1 ||
   { cat "$log" >&2; exit 1; }
 cmake --build "$build" -j"$(nproc)" >"$log" 2>&1 || { cat "$log" >&2; exit 1; }

@@ -197,15 +197,15 @@ void apply_config_file(Settings& s, const std::string& path) {
   apply_config(s, doc, path);
 }
 
-void apply_override(Settings& s, const std::string& assignment) {
+void apply_override(Settings& s, const std::string& assignment, const std::string& origin) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw ConfigError("--set " + assignment + ": expected key=value, e.g. table.distance_threshold_m=0.01");
+    throw ConfigError(origin + " " + assignment + ": expected key=value, e.g. table.distance_threshold_m=0.01");
   const std::string key = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
   json value = json::parse(text, nullptr, false);
   if (value.is_discarded()) value = text;  // a bare word: a string
-  apply_value(s, key, value, "--set");
+  apply_value(s, key, value, origin);
   validate(s);
 }
 

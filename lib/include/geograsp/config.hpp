@@ -17,7 +17,8 @@ void apply_config(Settings& settings, const nlohmann::json& doc, const std::stri
 void apply_config_file(Settings& settings, const std::string& path);
 
 /// Applies one "key=value" override; the value is JSON (1.5, true, [0,-1,0]) or a bare string.
-void apply_override(Settings& settings, const std::string& assignment);
+/// `origin` starts error messages ("--set: unknown key ...").
+void apply_override(Settings& settings, const std::string& assignment, const std::string& origin = "--set");
 
 /// Every value, nested by section, as config/default.json holds it.
 nlohmann::json to_json(const Settings& settings);

@@ -1,0 +1,61 @@
+# The Python module (issue 18): geograsp._geograsp (pybind11) plus the package
+# geograsp/ (pure Python), assembled in ${PROJECT_BINARY_DIR}/python so that
+# PYTHONPATH=build/python python3 -c "import geograsp" works from the build.
+# Offline, from Debian's packages: pybind11-dev, python3-dev, python3-numpy.
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  # Debian's interpreter: the one Debian's numpy, pytest and Open3D belong to
+  # (another python3 first in PATH, a pyenv one, would not see them).
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 2.6 CONFIG REQUIRED)
+
+set(geograsp_py_dir ${PROJECT_BINARY_DIR}/python/geograsp)
+pybind11_add_module(_geograsp src/module.cpp)
+target_link_libraries(_geograsp PRIVATE geograsp)
+target_compile_options(_geograsp PRIVATE -Wall -Wextra)
+set_target_properties(_geograsp PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${geograsp_py_dir})
+
+set(geograsp_py_files geograsp/__init__.py geograsp/__init__.pyi geograsp/py.typed)
+foreach(f ${geograsp_py_files})
+  add_custom_command(TARGET _geograsp POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/${f} ${PROJECT_BINARY_DIR}/python/${f})
+endforeach()
+
+# cmake --install puts the package where Debian's python3 looks for the prefix
+# (/usr/local/lib/python3.11/dist-packages for /usr/local); another prefix
+# needs PYTHONPATH, or -DGEOGRASP_PYTHON_INSTALL_DIR=...
+set(GEOGRASP_PYTHON_INSTALL_DIR
+    "${CMAKE_INSTALL_LIBDIR}/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages"
+    CACHE STRING "Where cmake --install puts the geograsp package (relative to the prefix, or absolute)")
+install(TARGETS _geograsp LIBRARY DESTINATION ${GEOGRASP_PYTHON_INSTALL_DIR}/geograsp)
+foreach(f ${geograsp_py_files})
+  install(FILES ${f} DESTINATION ${GEOGRASP_PYTHON_INSTALL_DIR}/geograsp)
+endforeach()
+
+if(GEOGRASP_BUILD_TESTS)
+  add_test(NAME python_tests
+    COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  set(geograsp_py_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "GEOGRASP_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+      "GEOGRASP_CLI=$<TARGET_FILE:geograsp-cli>")
+  if(GEOGRASP_SANITIZE)
+    # An instrumented module in an uninstrumented interpreter: ASan's runtime
+    # must be loaded first; the interpreter's own allocations are not ours to
+    # report (leaks), and a small quarantine keeps the memory test meaningful.
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE asan
+                    OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND geograsp_py_env "LD_PRELOAD=${asan}"
+         "ASAN_OPTIONS=abort_on_error=1:detect_leaks=0:quarantine_size_mb=16:allocator_may_return_null=1"
+         "GEOGRASP_SANITIZED=1")
+  endif()
+  set_tests_properties(python_tests PROPERTIES ENVIRONMENT "${geograsp_py_env}" TIMEOUT 600)
+endif()
+
+if(GEOGRASP_BUILD_TESTS)
+  # Both installs build the module again, in their own Release configurations (no sanitizers).
+  add_test(NAME python_package
+    COMMAND bash ${PROJECT_SOURCE_DIR}/tests/check_python_package.sh ${PROJECT_SOURCE_DIR}
+            $<TARGET_FILE:geograsp-cli> ${Python_EXECUTABLE})
+  set_tests_properties(python_package PROPERTIES TIMEOUT 900)
+endif()

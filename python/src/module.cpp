@@ -1,0 +1,162 @@
+// geograsp._geograsp: the thin layer between numpy and the C++ library. The
+// friendly API (classes, docstrings, Open3D) is Python, in geograsp/__init__.py;
+// this file only moves arrays in and out, releases the GIL while computing and
+// turns the library's exceptions into Python ones.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "geograsp/geograsp.hpp"
+
+namespace py = pybind11;
+
+namespace {
+
+PyObject* g_error = nullptr;         // geograsp.Error(RuntimeError)
+PyObject* g_input_error = nullptr;   // geograsp.InputError(Error, ValueError)
+PyObject* g_config_error = nullptr;  // geograsp.ConfigError(Error, ValueError)
+
+using Points = py::array_t<float, py::array::c_style | py::array::forcecast>;
+using Colours = py::array_t<std::uint32_t, py::array::c_style | py::array::forcecast>;
+using Matrix = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+py::array_t<double> to_array(const Eigen::Isometry3d& T) {
+  py::array_t<double> out({4, 4});
+  auto m = out.mutable_unchecked<2>();
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) m(r, c) = T.matrix()(r, c);
+  return out;
+}
+
+Eigen::Isometry3d to_isometry(const Matrix& a, const char* what) {
+  if (a.ndim() != 2 || a.shape(0) != 4 || a.shape(1) != 4) throw geograsp::ConfigError(std::string(what) + " must be 4 x 4");
+  auto m = a.unchecked<2>();
+  Eigen::Isometry3d T;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) T.matrix()(r, c) = m(r, c);
+  return T;
+}
+
+// A cloud as a dict of arrays (read_cloud's answer).
+py::dict cloud_dict(const geograsp::LoadedCloud& in) {
+  const geograsp::Cloud& c = in.cloud;
+  py::dict d;
+  Points points({py::ssize_t(c.size()), py::ssize_t(3)});
+  if (!c.points.empty()) std::memcpy(points.mutable_data(), c.points.data(), c.points.size() * sizeof(geograsp::Vec3));
+  d["points"] = points;
+  d["rgba"] = c.rgba.empty() ? py::object(py::none()) : py::object(py::array_t<std::uint32_t>(py::ssize_t(c.rgba.size()), c.rgba.data()));
+  d["labels"] = c.labels.empty() ? py::object(py::none()) : py::object(py::array_t<std::uint32_t>(py::ssize_t(c.labels.size()), c.labels.data()));
+  d["width"] = c.width;
+  d["height"] = c.height;
+  d["path"] = in.path;
+  d["format"] = in.format;
+  d["fields"] = in.fields;
+  d["viewpoint"] = in.has_viewpoint ? py::object(to_array(in.T_cloud_sensor)) : py::object(py::none());
+  return d;
+}
+
+// The whole method on (N, 3) float32 points; returns the CLI's document as
+// JSON text, the per-point labels and each object's input indices.
+py::tuple compute(const Points& points, const py::object& rgba, std::uint32_t width, std::uint32_t height,
+                  const py::object& viewpoint, const geograsp::Settings& shared, const std::string& name,
+                  const std::string& format, const std::vector<std::string>& fields) {
+  const geograsp::Settings settings = shared;  // another Python thread may change the object meanwhile
+  if (points.ndim() != 2 || points.shape(1) != 3) throw geograsp::InputError(name, "points must be N x 3");
+  if (points.shape(0) == 0) throw geograsp::InputError(name, "no points");
+  geograsp::LoadedCloud in;
+  in.path = name;
+  in.format = format;
+  in.fields = fields;
+  geograsp::Cloud& c = in.cloud;
+  const std::size_t n = std::size_t(points.shape(0));
+  if (double(n) > settings.input.max_points)
+    throw geograsp::InputError(name, std::to_string(n) + " points, more than input.max_points (" +
+                                         std::to_string(std::int64_t(settings.input.max_points)) + ")");
+  c.points.resize(n);
+  if (n) std::memcpy(static_cast<void*>(c.points.data()), points.data(), n * sizeof(geograsp::Vec3));
+  if (!rgba.is_none()) {
+    const Colours colours = rgba.cast<Colours>();
+    if (colours.ndim() != 1 || std::size_t(colours.shape(0)) != n)
+      throw geograsp::InputError(name, "colors must have one row per point");
+    c.rgba.assign(colours.data(), colours.data() + n);
+  }
+  if (height > 1) {
+    if (std::size_t(width) * height != n)
+      throw geograsp::InputError(name, "organized as " + std::to_string(height) + " x " + std::to_string(width) +
+                                           " but " + std::to_string(n) + " points");
+    c.width = width, c.height = height;
+  } else {
+    c.width = std::uint32_t(n), c.height = 1;
+  }
+  if (!viewpoint.is_none()) {
+    in.T_cloud_sensor = to_isometry(viewpoint.cast<Matrix>(), "viewpoint");
+    in.has_viewpoint = true;
+  }
+  geograsp::SceneResult result;
+  std::string text;
+  {
+    py::gil_scoped_release release;  // the points are ours now; other Python threads run meanwhile
+    result = geograsp::compute_grasps(c, geograsp::camera_frame(in, settings.input), settings);
+    text = geograsp::json_text(geograsp::scene_json(in, result, settings));
+  }
+  py::list indices;
+  for (const geograsp::ObjectResult& o : result.objects)
+    indices.append(py::array_t<std::uint32_t>(py::ssize_t(o.indices.size()), o.indices.data()));
+  return py::make_tuple(text, py::array_t<std::uint32_t>(py::ssize_t(result.labels.size()), result.labels.data()),
+                        indices);
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_geograsp, m) {
+  m.doc() = "geograsp's C++ core (use the geograsp package, not this module)";
+  g_error = PyErr_NewException("geograsp.Error", PyExc_RuntimeError, nullptr);
+  g_input_error = PyErr_NewException("geograsp.InputError", py::make_tuple(py::handle(g_error), py::handle(PyExc_ValueError)).release().ptr(), nullptr);
+  g_config_error = PyErr_NewException("geograsp.ConfigError", py::make_tuple(py::handle(g_error), py::handle(PyExc_ValueError)).release().ptr(), nullptr);
+  m.attr("Error") = py::handle(g_error);
+  m.attr("InputError") = py::handle(g_input_error);
+  m.attr("ConfigError") = py::handle(g_config_error);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const geograsp::InputError& e) {
+      PyErr_SetString(g_input_error, e.what());
+    } catch (const geograsp::ConfigError& e) {
+      PyErr_SetString(g_config_error, e.what());
+    } catch (const geograsp::Error& e) {
+      PyErr_SetString(g_error, e.what());
+    }
+  });
+  m.attr("version") = geograsp::kVersion;
+  m.attr("schema") = geograsp::kSchema;
+
+  py::class_<geograsp::Settings>(m, "Settings")
+      .def(py::init<>())
+      .def("copy", [](const geograsp::Settings& s) { return geograsp::Settings(s); })
+      .def("apply_json", [](geograsp::Settings& s, const std::string& text, const std::string& origin) {
+             const nlohmann::json doc = nlohmann::json::parse(text, nullptr, false);
+             if (doc.is_discarded()) throw geograsp::ConfigError(origin + ": not JSON");
+             geograsp::apply_config(s, doc, origin);
+           })
+      .def("apply_file", [](geograsp::Settings& s, const std::string& path) { geograsp::apply_config_file(s, path); })
+      .def("apply", [](geograsp::Settings& s, const std::string& assignment) {
+             geograsp::apply_override(s, assignment, "Settings.set");
+           })
+      .def("validate", [](const geograsp::Settings& s) { geograsp::validate(s); })
+      .def("to_json", [](const geograsp::Settings& s) { return geograsp::to_json(s).dump(); });
+
+  m.def("read_cloud", [](const std::string& path) {
+    geograsp::LoadedCloud in;
+    {
+      py::gil_scoped_release release;
+      in = geograsp::read_cloud(path);
+    }
+    return cloud_dict(in);
+  });
+  m.def("compute", &compute, py::arg("points"), py::arg("rgba"), py::arg("width"), py::arg("height"),
+        py::arg("viewpoint"), py::arg("settings"), py::arg("name"), py::arg("format"), py::arg("fields"));
+}
