@@ -43,9 +43,13 @@ if(GEOGRASP_BUILD_TESTS)
     # An instrumented module in an uninstrumented interpreter: ASan's runtime
     # must be loaded first; the interpreter's own allocations are not ours to
     # report (leaks), and a small quarantine keeps the memory test meaningful.
+    # libstdc++ too: python3 does not link it, and ASan must find the real
+    # __cxa_throw when it starts, or the first C++ exception aborts.
     execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE asan
                     OUTPUT_STRIP_TRAILING_WHITESPACE)
-    list(APPEND geograsp_py_env "LD_PRELOAD=${asan}"
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so OUTPUT_VARIABLE stdcxx
+                    OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND geograsp_py_env "LD_PRELOAD=${asan} ${stdcxx}"
          "ASAN_OPTIONS=abort_on_error=1:detect_leaks=0:quarantine_size_mb=16:allocator_may_return_null=1"
          "GEOGRASP_SANITIZED=1")
   endif()
