@@ -83,8 +83,8 @@ add_library(geograsp_shapes shapes/raycast.cpp shapes/mesh.cpp)
 geograsp_part(geograsp_shapes)
 target_link_libraries(geograsp_shapes PUBLIC geograsp)
 
-# Evaluation: truth scoring (the hand closed on the true shape) and batch summaries.
-add_library(geograsp_eval eval/truth.cpp eval/batch.cpp)
+# Evaluation: truth scoring (the hand closed on the true shape), batch summaries, golden comparison.
+add_library(geograsp_eval eval/truth.cpp eval/batch.cpp eval/compare.cpp)
 geograsp_part(geograsp_eval)
 target_link_libraries(geograsp_eval PUBLIC geograsp geograsp_shapes)
 

@@ -21,6 +21,7 @@ add_executable(geograsp_tests
   io/test_pcl_adapter.cpp
   eval/test_truth.cpp
   eval/test_batch.cpp
+  eval/test_compare.cpp
   render/test_render.cpp
   synth/test_synth.cpp
   cli/test_cli.cpp

@@ -1,6 +1,6 @@
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
-add_executable(geograsp-cli main.cpp grasp.cpp config.cpp batch.cpp merge.cpp bench.cpp common.cpp summary.cpp report.cpp)
+add_executable(geograsp-cli main.cpp grasp.cpp config.cpp batch.cpp merge.cpp bench.cpp compare.cpp common.cpp summary.cpp report.cpp)
 # The CLI is in the tree: it may use the internal headers (lib/eval, lib/render, ...).
 target_include_directories(geograsp-cli PRIVATE ${PROJECT_SOURCE_DIR}/lib)
 # geograsp_synth for bench alone: its workload is generated objects (truth scoring needs only the shapes).

@@ -12,5 +12,6 @@ void setup_config(CLI::App& app, int& status);  // config.cpp
 void setup_batch(CLI::App& app, int& status);   // batch.cpp
 void setup_merge(CLI::App& app, int& status);   // merge.cpp
 void setup_bench(CLI::App& app, int& status);   // bench.cpp
+void setup_compare(CLI::App& app, int& status); // compare.cpp
 
 }  // namespace cli

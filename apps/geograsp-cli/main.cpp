@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   cli::setup_batch(app, status);
   cli::setup_merge(app, status);
   cli::setup_bench(app, status);
+  cli::setup_compare(app, status);
   try {
     app.parse(argc, argv);  // runs the chosen subcommand
   } catch (const CLI::ParseError& e) {

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "geograsp/json.hpp"
+#include "eval/compare.hpp"
 #include "eval/truth.hpp"
 #include "helpers.hpp"
 
@@ -38,63 +39,18 @@ json fresh(const std::string& sample, const std::vector<std::string>& extra = {}
   return doc;
 }
 
-std::string point(const json& p) {
-  std::ostringstream o;
-  o.precision(4);
-  o << std::fixed << "(" << p[0].get<double>() << ", " << p[1].get<double>() << ", " << p[2].get<double>() << ")";
-  return o.str();
-}
-double distance(const json& a, const json& b) {
-  double s = 0;
-  for (int i = 0; i < 3; ++i) s += std::pow(a[i].get<double>() - b[i].get<double>(), 2);
-  return std::sqrt(s);
-}
-
-// Differences beyond the tolerances: positions 1 mm, ranks 1e-3; object count,
-// statuses, pick order and truth verdicts identical.
+// Differences beyond the golden tolerances, with geograsp-cli compare's
+// comparison (lib/eval/compare.cpp): positions 1 mm, angles and directions
+// 1e-3 rad, ranks and other numbers 1e-3; integers, statuses, messages, pick
+// order, arm reachability and truth verdicts identical. The configuration echo
+// is left out (it changes with every new setting).
 std::vector<std::string> compare(const json& golden, const json& now) {
+  geograsp::CompareTolerances tol;
+  tol.m = 1e-3, tol.rad = 1e-3, tol.rank = 1e-3, tol.other = 1e-3;
+  tol.ignore = {"timings_ms", "config"};
   std::vector<std::string> diffs;
-  auto note = [&](const std::string& s) { diffs.push_back(s); };
-  if (golden["objects"].size() != now["objects"].size()) {
-    note("objects: " + std::to_string(golden["objects"].size()) + " -> " + std::to_string(now["objects"].size()));
-    return diffs;
-  }
-  if (golden["pick_order"] != now["pick_order"])
-    note("pick order: " + golden["pick_order"].dump() + " -> " + now["pick_order"].dump());
-  for (std::size_t k = 0; k < golden["objects"].size(); ++k) {
-    const json &g = golden["objects"][k], &n = now["objects"][k];
-    const std::string id = "object " + std::to_string(k) + ": ";
-    if (g["status"] != n["status"]) note(id + "status " + g["status"].dump() + " -> " + n["status"].dump());
-    if (g["grasps"].size() != n["grasps"].size()) {
-      note(id + "grasps " + std::to_string(g["grasps"].size()) + " -> " + std::to_string(n["grasps"].size()));
-      continue;
-    }
-    for (std::size_t j = 0; j < g["grasps"].size(); ++j) {
-      const json &a = g["grasps"][j], &b = n["grasps"][j];
-      for (int c = 0; c < 2; ++c)
-        if (distance(a["contacts"][c], b["contacts"][c]) > 1e-3)
-          note(id + "contact " + std::to_string(c + 1) + " moved " +
-               std::to_string(int(std::lround(distance(a["contacts"][c], b["contacts"][c]) * 1e3))) + " mm: " +
-               point(a["contacts"][c]) + " -> " + point(b["contacts"][c]));
-      if (std::abs(a["rank"].get<double>() - b["rank"].get<double>()) > 1e-3)
-        note(id + "rank " + a["rank"].dump() + " -> " + b["rank"].dump());
-      if (a.contains("hand") != b.contains("hand")) {
-        note(id + "hand pose appeared or vanished");
-      } else if (a.contains("hand") && distance(a["hand"]["position_m"], b["hand"]["position_m"]) > 1e-3) {
-        note(id + "palm moved: " + point(a["hand"]["position_m"]) + " -> " + point(b["hand"]["position_m"]));
-      }
-      if (a.contains("arm") && a["arm"]["grasp"]["reachable"] != b["arm"]["grasp"]["reachable"])
-        note(id + "arm reachable " + a["arm"]["grasp"]["reachable"].dump() + " -> " +
-             b["arm"]["grasp"]["reachable"].dump());
-    }
-  }
-  if (golden.contains("truth") && golden["truth"].contains("objects"))
-    for (std::size_t k = 0; k < golden["truth"]["objects"].size(); ++k) {
-      const json &g = golden["truth"]["objects"][k], &n = now["truth"]["objects"][k];
-      if (g["success"] != n["success"] || g["recalled"] != n["recalled"])
-        note("truth " + g["name"].get<std::string>() + ": success " + g["success"].dump() + " -> " +
-             n["success"].dump() + ", recalled " + g["recalled"].dump() + " -> " + n["recalled"].dump());
-    }
+  for (const geograsp::Difference& d : geograsp::compare_documents(golden, now, tol).differences)
+    diffs.push_back(geograsp::describe(d));
   return diffs;
 }
 
