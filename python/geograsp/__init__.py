@@ -313,7 +313,9 @@ def compute_grasps(points, colors=None, settings: Optional[Settings] = None, *, 
 
     points: a :class:`Cloud`, or an array of float32 or float64, (N, 3), or
         (H, W, 3) for an organized cloud (NaN pixels kept), in metres.
-    colors: None, uint8 RGB (N, 3) / (H, W, 3), or packed 0xAARRGGBB uint32 (N,) / (H, W).
+    colors: None, uint8 RGB (N, 3) / (H, W, 3), or packed 0xAARRGGBB uint32 (N,) / (H, W):
+        checked (one per point) and named in the document's input fields; the
+        method itself uses the geometry alone.
     settings: a :class:`Settings` (default: config/default.json's values).
     organized: None (organized when the array is H x W x 3), False, or (height, width)
         for an N x 3 array in row order.
@@ -364,8 +366,6 @@ def compute_grasps(points, colors=None, settings: Optional[Settings] = None, *, 
     flat = np.ascontiguousarray(arr, dtype=np.float32)
     if flat.shape[0] == 0:
         raise InputError(f"{name}: no points")
-    if not np.isfinite(flat).all(axis=1).any():
-        raise InputError(f"{name}: no finite point (every point has a NaN or an infinite coordinate)")
     rgba = None
     if colors is not None:
         c = np.asarray(colors)

@@ -6,6 +6,9 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <malloc.h>
+
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -78,11 +81,11 @@ py::tuple compute(const Points& points, const py::object& rgba, std::uint32_t wi
                                          std::to_string(std::int64_t(settings.input.max_points)) + ")");
   c.points.resize(n);
   if (n) std::memcpy(static_cast<void*>(c.points.data()), points.data(), n * sizeof(geograsp::Vec3));
+  // Colours: checked, not copied; the method uses the geometry alone.
   if (!rgba.is_none()) {
     const Colours colours = rgba.cast<Colours>();
     if (colours.ndim() != 1 || std::size_t(colours.shape(0)) != n)
       throw geograsp::InputError(name, "colors must have one row per point");
-    c.rgba.assign(colours.data(), colours.data() + n);
   }
   if (height > 1) {
     if (std::size_t(width) * height != n)
@@ -101,19 +104,32 @@ py::tuple compute(const Points& points, const py::object& rgba, std::uint32_t wi
   {
     py::gil_scoped_release release;  // the points are ours now; other Python threads run meanwhile
     result = geograsp::compute_grasps(c, geograsp::camera_frame(in, settings.input), settings);
+    if (result.finite_points == 0)
+      throw geograsp::InputError(name, "no finite point (every point has a NaN or an infinite coordinate)");
     text = geograsp::json_text(geograsp::scene_json(in, result, settings));
   }
   py::list indices;
   for (const geograsp::ObjectResult& o : result.objects)
     indices.append(py::array_t<std::uint32_t>(py::ssize_t(o.indices.size()), o.indices.data()));
-  return py::make_tuple(text, py::array_t<std::uint32_t>(py::ssize_t(result.labels.size()), result.labels.data()),
-                        indices);
+  // The labels move into the array (no copy): a capsule owns the vector.
+  auto* labels = new std::vector<std::uint32_t>(std::move(result.labels));
+  py::capsule owner(labels, [](void* p) { delete static_cast<std::vector<std::uint32_t>*>(p); });
+  return py::make_tuple(text, py::array_t<std::uint32_t>(py::ssize_t(labels->size()), labels->data(), owner), indices);
 }
 
 }  // namespace
 
 PYBIND11_MODULE(_geograsp, m) {
   m.doc() = "geograsp's C++ core (use the geograsp package, not this module)";
+  // As geograsp-cli does: keep large freed blocks in the heap, so that the
+  // next call reuses warm pages instead of faulting fresh ones in (5 ms of
+  // page faults per 640 x 480 cloud on this machine's VM). The process keeps
+  // its peak heap instead of returning it. GEOGRASP_TUNE_MALLOC=0 leaves
+  // glibc's defaults alone.
+  if (const char* tune = std::getenv("GEOGRASP_TUNE_MALLOC"); !tune || std::string(tune) != "0") {
+    mallopt(M_MMAP_THRESHOLD, 256 << 20);
+    mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  }
   g_error = PyErr_NewException("geograsp.Error", PyExc_RuntimeError, nullptr);
   g_input_error = PyErr_NewException("geograsp.InputError", py::make_tuple(py::handle(g_error), py::handle(PyExc_ValueError)).release().ptr(), nullptr);
   g_config_error = PyErr_NewException("geograsp.ConfigError", py::make_tuple(py::handle(g_error), py::handle(PyExc_ValueError)).release().ptr(), nullptr);
