@@ -10,6 +10,7 @@ endif()
 set(PYBIND11_FINDPYTHON ON)
 find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.6 CONFIG REQUIRED)
+set(GEOGRASP_PYTHON_EXECUTABLE ${Python_EXECUTABLE} CACHE INTERNAL "the interpreter the module is built for")
 
 set(geograsp_py_dir ${PROJECT_BINARY_DIR}/python/geograsp)
 pybind11_add_module(_geograsp src/module.cpp)
@@ -18,10 +19,16 @@ target_compile_options(_geograsp PRIVATE -Wall -Wextra)
 set_target_properties(_geograsp PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${geograsp_py_dir})
 
 set(geograsp_py_files geograsp/__init__.py geograsp/__init__.pyi geograsp/py.typed)
+# The pure-Python files, copied beside the module whenever they change.
+set(geograsp_py_copies "")
 foreach(f ${geograsp_py_files})
-  add_custom_command(TARGET _geograsp POST_BUILD
-    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/${f} ${PROJECT_BINARY_DIR}/python/${f})
+  add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/python/${f}
+    COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/${f} ${PROJECT_BINARY_DIR}/python/${f}
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${f})
+  list(APPEND geograsp_py_copies ${PROJECT_BINARY_DIR}/python/${f})
 endforeach()
+add_custom_target(geograsp_python_files ALL DEPENDS ${geograsp_py_copies})
+add_dependencies(_geograsp geograsp_python_files)
 
 # cmake --install puts the package where Debian's python3 looks for the prefix
 # (/usr/local/lib/python3.11/dist-packages for /usr/local); another prefix
@@ -56,10 +63,3 @@ if(GEOGRASP_BUILD_TESTS)
   set_tests_properties(python_tests PROPERTIES ENVIRONMENT "${geograsp_py_env}" TIMEOUT 600)
 endif()
 
-if(GEOGRASP_BUILD_TESTS)
-  # Both installs build the module again, in their own Release configurations (no sanitizers).
-  add_test(NAME python_package
-    COMMAND bash ${PROJECT_SOURCE_DIR}/tests/check_python_package.sh ${PROJECT_SOURCE_DIR}
-            $<TARGET_FILE:geograsp-cli> ${Python_EXECUTABLE})
-  set_tests_properties(python_package PROPERTIES TIMEOUT 900)
-endif()

@@ -23,15 +23,18 @@ cli = os.environ.get("GEOGRASP_CLI", os.path.join(root, "build", "bin", "geogras
 settings = geograsp.Settings()
 settings["compute.threads"] = 1
 cloud = geograsp.read_cloud(cloud_path)
-inside, wall, overhead = [], [], []
+inside, wall, overhead, reading = [], [], [], []
 for _ in range(repeat + 2):
     t = time.perf_counter()
     result = geograsp.compute_grasps(cloud, settings=settings)
     w = (time.perf_counter() - t) * 1e3
+    t = time.perf_counter()
+    best = [o.grasps[0].hand.position_m for o in result.objects if o.grasps]  # every object read into Python
+    reading.append((time.perf_counter() - t) * 1e3)
     wall.append(w)
     inside.append(result.timings_ms["total"])
     overhead.append(w - result.timings_ms["total"])
-wall, inside, overhead = wall[2:], inside[2:], overhead[2:]  # the first calls warm the allocator
+wall, inside, overhead, reading = wall[2:], inside[2:], overhead[2:], reading[2:]  # the first calls warm up
 runs = []
 for _ in range(max(3, repeat // 3)):
     t = time.perf_counter()
@@ -41,4 +44,5 @@ med = statistics.median
 print(f"{os.path.basename(cloud_path)}: {cloud.points.shape[0] if cloud.points.ndim == 2 else cloud.points.shape[0] * cloud.points.shape[1]} points, one thread, medians of {repeat} calls (ms)")
 print(f"  C++ in process (the library's timings_ms.total): {med(inside):7.2f}")
 print(f"  Python compute_grasps (wall):                    {med(wall):7.2f}   overhead {med(overhead):.2f} (max {max(overhead):.2f})")
+print(f"  then reading every object and grasp (first use):  {med(reading):7.2f}")
 print(f"  geograsp-cli grasp in a subprocess (wall):       {med(runs):7.2f}   (loading the file and starting the process included)")

@@ -62,5 +62,12 @@ add_test(NAME report_html
           ${GEOGRASP_CHROMIUM})
 
 # The installed package (a separate library-only build: about a minute).
+# With the Python module on, its two installs are checked in the same build.
+set(geograsp_install_python "")
+if(GEOGRASP_PYTHON)
+  set(geograsp_install_python ${GEOGRASP_PYTHON_EXECUTABLE})
+endif()
 add_test(NAME install_package
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_install.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:geograsp-cli>)
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_install.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:geograsp-cli>
+          ${geograsp_install_python})
+set_tests_properties(install_package PROPERTIES TIMEOUT 900)

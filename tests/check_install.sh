@@ -4,21 +4,26 @@
 # install into a temporary prefix; build examples/cpp against it with
 # find_package(geograsp) (grasp_one, and grasp_pcl with PCL's reader and
 # <geograsp/pcl.hpp>) and, with pkg-config, by hand; run them on a sample and
-# compare their output with the CLI's. Usage: check_install.sh SOURCE_DIR GEOGRASP_CLI
+# compare their output with the CLI's. With PYTHON (the static build only):
+# the Python package too, imported from the prefix, and installed with pip
+# --no-build-isolation into a venv made with --system-site-packages, from a
+# copy of the sources, reusing the same build folder.
+# Usage: check_install.sh SOURCE_DIR GEOGRASP_CLI [PYTHON]
 set -euo pipefail
-src=$1 cli=$2
+src=$1 cli=$2 python=${3:-}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 jobs=$(nproc)
 sample="$src/data/samples/real/osd_learn33.pcd"
 "$cli" grasp "$sample" -q -o "$tmp/cli.json"
 
-check() {  # check KIND (static or shared)
-  local kind=$1 shared=OFF
+check() {  # check KIND (static or shared) [PYTHON]
+  local kind=$1 py=${2:-} shared=OFF
   [ "$kind" = shared ] && shared=ON
-  local b="$tmp/$kind" prefix="$tmp/$kind/prefix"
+  local b="$tmp/$kind" prefix="$tmp/$kind/prefix" pyflags=()
+  [ -n "$py" ] && pyflags=(-DGEOGRASP_PYTHON=ON -DPython_EXECUTABLE="$py")
   cmake -S "$src" -B "$b/build" -DCMAKE_BUILD_TYPE=Release -DGEOGRASP_BUILD_APPS=OFF -DGEOGRASP_BUILD_TESTS=OFF \
-    -DGEOGRASP_INSTALL=ON -DBUILD_SHARED_LIBS=$shared -DCMAKE_INSTALL_PREFIX="$prefix" >"$b.configure.log"
+    -DGEOGRASP_INSTALL=ON -DBUILD_SHARED_LIBS=$shared -DCMAKE_INSTALL_PREFIX="$prefix" "${pyflags[@]}" >"$b.configure.log"
   # The library alone must not have looked for the apps' packages.
   if grep -q -E "^(CLI11_DIR|spdlog_DIR|CAIRO_[A-Z_]*):" "$b/build/CMakeCache.txt"; then
     echo "the library-only configuration looked for CLI11, spdlog or cairo" >&2
@@ -74,7 +79,29 @@ for line, o in zip(lines, doc["objects"]):
 print("installed package (%s): find_package (plain and PCL) and pkg-config builds agree with the CLI on %d objects"
       % (sys.argv[1], len(lines)))
 PY
+  [ -n "$py" ] || return 0
+  # The Python package: from the prefix, then with pip.
+  "$cli" grasp "$sample" -q --set output.timings=false -o "$tmp/cli-quiet.json"
+  cat >"$tmp/check.py" <<'PY'
+import json, sys, geograsp
+s = geograsp.Settings(); s["output.timings"] = False
+doc = geograsp.compute_grasps(geograsp.read_cloud(sys.argv[1]), settings=s).to_dict()
+assert doc["objects"] == json.load(open(sys.argv[2]))["objects"], "the objects differ from the CLI document"
+print(sys.argv[3] + ": geograsp", geograsp.__version__, "from", geograsp.__file__.rsplit("/", 2)[0],
+      "gives the CLI grasps:", len(doc["objects"]), "objects")
+PY
+  local site
+  site=$(find "$prefix" -name dist-packages -type d | head -1)
+  test -f "$site/geograsp/__init__.py" && test -f "$site/geograsp/__init__.pyi"
+  (cd "$tmp" && PYTHONPATH="$site" "$py" "$tmp/check.py" "$sample" "$tmp/cli-quiet.json" "cmake --install")
+  mkdir "$tmp/src"
+  cp -r "$src/CMakeLists.txt" "$src/setup.py" "$src/pyproject.toml" "$src/README.md" "$src/LICENSE" "$src/cmake" \
+    "$src/lib" "$src/python" "$tmp/src/"
+  "$py" -m venv --system-site-packages "$tmp/venv"
+  GEOGRASP_BUILD_DIR="$b/build" "$tmp/venv/bin/python" -m pip install --no-build-isolation --no-index --no-deps -q \
+    "$tmp/src" >"$tmp/pip.log" 2>&1 || { cat "$tmp/pip.log" >&2; exit 1; }
+  (cd "$tmp" && "$tmp/venv/bin/python" "$tmp/check.py" "$sample" "$tmp/cli-quiet.json" "pip install")
 }
 
-check static
+check static "$python"
 check shared

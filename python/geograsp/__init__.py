@@ -227,19 +227,35 @@ class Grasp:
     arm: Optional[Dict[str, ArmTarget]]  # "pregrasp", "grasp", "lift"
 
 
-@dataclass(frozen=True)
 class SceneObject:
     """One segmented object: its input-point indices and points, its centroid,
-    main axis and oriented box, its status, and its grasps (best first)."""
-    id: int
-    indices: np.ndarray
-    points: np.ndarray
-    centroid: np.ndarray
-    axis: np.ndarray
-    obb: Dict[str, np.ndarray]    # center, axes (3 x 3, rows), size_m
-    status: str
-    message: str
-    grasps: List[Grasp]
+    main axis and oriented box (center, axes as rows, size_m), its status and
+    message, and its grasps (best first)."""
+    __slots__ = ("id", "indices", "centroid", "axis", "obb", "status", "message", "grasps", "_cloud")
+
+    def __init__(self, d: dict, indices: np.ndarray, cloud: np.ndarray) -> None:
+        self.id: int = d["id"]
+        self.indices: np.ndarray = indices
+        self.centroid = _array(d["centroid"])
+        self.axis = _array(d["axis"])
+        self.obb: Dict[str, np.ndarray] = {k: _array(v) for k, v in d["obb"].items()}
+        self.status: str = d["status"]
+        self.message: str = d["message"]
+        self.grasps: List[Grasp] = [_grasp(g) for g in d["grasps"]]
+        self._cloud = cloud
+
+    @property
+    def points(self) -> np.ndarray:
+        """The object's points (float32, N x 3, camera frame), from the input."""
+        return self._cloud[self.indices]
+
+    def __repr__(self) -> str:
+        return f"SceneObject(id={self.id}, status={self.status!r}, points={len(self.indices)}, grasps={len(self.grasps)})"
+
+
+def _grasp(g: dict) -> Grasp:
+    return Grasp(contacts=_array(g["contacts"]), normals=_array(g["normals"]), width_m=g["width_m"], rank=g["rank"],
+                 fallback=g["fallback"], hand=_hand(g.get("hand")), arm=_arm(g.get("arm")))
 
 
 def _hand(h: Optional[dict]) -> Optional[Hand]:
@@ -267,30 +283,48 @@ class Result:
     """What compute_grasps returns: ``objects``, ``labels`` (one per input point,
     shaped like the input: 0 none, 1 table, 2 + k object k), ``table``,
     ``pick_order``, ``warnings``, ``timings_ms``; ``to_dict()`` is the CLI's
-    JSON document and ``to_json()`` its text."""
+    JSON document and ``to_json()`` its text. The document is read into Python
+    objects on first use."""
 
     def __init__(self, text: str, labels: np.ndarray, indices: List[np.ndarray], points: np.ndarray,
                  shape) -> None:
         self._text = text
-        self._doc = _json.loads(text)
+        self._doc: Optional[dict] = None
+        self._objects: Optional[List[SceneObject]] = None
+        self._indices = indices
+        self._points = points
         labels.setflags(write=False)
         self.labels: np.ndarray = labels.reshape(shape)
-        doc = self._doc
-        self.table: dict = doc.get("table", {})
-        self.pick_order: List[int] = doc.get("pick_order", [])
-        self.warnings: List[str] = doc.get("warnings", [])
-        self.timings_ms: Dict[str, float] = doc.get("timings_ms", {})
-        self.objects: List[SceneObject] = []
-        for o, idx in zip(doc["objects"], indices):
-            idx.setflags(write=False)
-            grasps = [Grasp(contacts=_array(g["contacts"]), normals=_array(g["normals"]), width_m=g["width_m"],
-                            rank=g["rank"], fallback=g["fallback"], hand=_hand(g.get("hand")),
-                            arm=_arm(g.get("arm")))
-                      for g in o["grasps"]]
-            obb = {k: _array(v) for k, v in o["obb"].items()}
-            self.objects.append(SceneObject(id=o["id"], indices=idx, points=points[idx], centroid=_array(o["centroid"]),
-                                            axis=_array(o["axis"]), obb=obb, status=o["status"],
-                                            message=o["message"], grasps=grasps))
+
+    def _document(self) -> dict:
+        if self._doc is None:
+            self._doc = _json.loads(self._text)
+        return self._doc
+
+    @property
+    def objects(self) -> List[SceneObject]:
+        if self._objects is None:
+            for idx in self._indices:
+                idx.setflags(write=False)
+            self._objects = [SceneObject(o, idx, self._points)
+                             for o, idx in zip(self._document()["objects"], self._indices)]
+        return self._objects
+
+    @property
+    def table(self) -> dict:
+        return self._document().get("table", {})
+
+    @property
+    def pick_order(self) -> List[int]:
+        return self._document().get("pick_order", [])
+
+    @property
+    def warnings(self) -> List[str]:
+        return self._document().get("warnings", [])
+
+    @property
+    def timings_ms(self) -> Dict[str, float]:
+        return self._document().get("timings_ms", {})
 
     def to_dict(self) -> dict:
         """The CLI's JSON document (schema geograsp/1) as Python objects."""

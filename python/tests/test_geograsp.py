@@ -183,15 +183,35 @@ def rss_mb():
         return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") / 2**20
 
 
+def small_scene():
+    """A 6 x 4 x 10 cm box standing on a table 0.7 m in front of the camera, 30
+    degrees below it: about 4,000 points, a millisecond per call."""
+    rng = np.random.default_rng(7)
+    u, v = np.meshgrid(np.linspace(-0.2, 0.2, 60), np.linspace(-0.2, 0.2, 50))
+    table = np.stack([u.ravel(), v.ravel(), np.zeros(u.size)], axis=1)
+    faces = []
+    for x in np.linspace(-0.03, 0.03, 13):
+        for z in np.linspace(0.0, 0.1, 21):
+            faces += [[x, -0.02, z], [x, 0.02, z]]
+    for y in np.linspace(-0.02, 0.02, 9):
+        for z in np.linspace(0.0, 0.1, 21):
+            faces += [[-0.03, y, z], [0.03, y, z]]
+    world = np.vstack([table, np.array(faces)]) + rng.normal(0, 0.0005, (len(table) + len(faces), 3))
+    a = np.radians(30)  # camera frame: x right, y down, z forward, looking down at the table
+    R = np.array([[1, 0, 0], [0, -np.sin(a), -np.cos(a)], [0, np.cos(a), -np.sin(a)]])
+    return ((world - [0, -0.7 * np.cos(a), 0.7 * np.sin(a)]) @ R.T).astype(np.float32)
+
+
 def test_no_leak_over_a_thousand_calls():
-    milk = geograsp.read_cloud(MILK)
+    scene = small_scene()
     s = quiet_settings()
+    assert any(o.grasps for o in geograsp.compute_grasps(scene, settings=s).objects)
     for _ in range(50):  # warm: allocator pools, caches
-        geograsp.compute_grasps(milk, settings=s)
+        geograsp.compute_grasps(scene, settings=s)
     gc.collect()
     objects, rss = len(gc.get_objects()), rss_mb()
     for _ in range(1000):
-        r = geograsp.compute_grasps(milk, settings=s)
+        r = geograsp.compute_grasps(scene, settings=s)
     del r
     gc.collect()
     assert len(gc.get_objects()) - objects < 100
