@@ -20,9 +20,17 @@ sample="$src/data/samples/real/osd_learn33.pcd"
 check() {  # check KIND (static or shared) [PYTHON]
   local kind=$1 py=${2:-} shared=OFF
   [ "$kind" = shared ] && shared=ON
-  local b="$tmp/$kind" prefix="$tmp/$kind/prefix" pyflags=()
-  [ -n "$py" ] && pyflags=(-DGEOGRASP_PYTHON=ON -DPython_EXECUTABLE="$py")
-  cmake -S "$src" -B "$b/build" -DCMAKE_BUILD_TYPE=Release -DGEOGRASP_BUILD_APPS=OFF -DGEOGRASP_BUILD_TESTS=OFF \
+  local b="$tmp/$kind" prefix="$tmp/$kind/prefix" pyflags=() source="$src"
+  if [ -n "$py" ]; then
+    # From a copy of the library's sources: pip builds in its source folder,
+    # and reuses this build folder, which must have been made from the same.
+    pyflags=(-DGEOGRASP_PYTHON=ON -DPython_EXECUTABLE="$py")
+    source="$tmp/src"
+    mkdir "$source"
+    cp -r "$src/CMakeLists.txt" "$src/setup.py" "$src/pyproject.toml" "$src/README.md" "$src/LICENSE" "$src/cmake" \
+      "$src/lib" "$src/python" "$source/"
+  fi
+  cmake -S "$source" -B "$b/build" -DCMAKE_BUILD_TYPE=Release -DGEOGRASP_BUILD_APPS=OFF -DGEOGRASP_BUILD_TESTS=OFF \
     -DGEOGRASP_INSTALL=ON -DBUILD_SHARED_LIBS=$shared -DCMAKE_INSTALL_PREFIX="$prefix" "${pyflags[@]}" >"$b.configure.log"
   # The library alone must not have looked for the apps' packages.
   if grep -q -E "^(CLI11_DIR|spdlog_DIR|CAIRO_[A-Z_]*):" "$b/build/CMakeCache.txt"; then
@@ -94,9 +102,6 @@ PY
   site=$(find "$prefix" -name dist-packages -type d | head -1)
   test -f "$site/geograsp/__init__.py" && test -f "$site/geograsp/__init__.pyi"
   (cd "$tmp" && PYTHONPATH="$site" "$py" "$tmp/check.py" "$sample" "$tmp/cli-quiet.json" "cmake --install")
-  mkdir "$tmp/src"
-  cp -r "$src/CMakeLists.txt" "$src/setup.py" "$src/pyproject.toml" "$src/README.md" "$src/LICENSE" "$src/cmake" \
-    "$src/lib" "$src/python" "$tmp/src/"
   "$py" -m venv --system-site-packages "$tmp/venv"
   GEOGRASP_BUILD_DIR="$b/build" "$tmp/venv/bin/python" -m pip install --no-build-isolation --no-index --no-deps -q \
     "$tmp/src" >"$tmp/pip.log" 2>&1 || { cat "$tmp/pip.log" >&2; exit 1; }
