@@ -109,7 +109,7 @@ void setup_compare(CLI::App& app, int& status) {
   compare->add_option("--tol", opt->tol.other, "Tolerance for any other non-integer number (default 1e-4)")
       ->check(CLI::NonNegativeNumber);
   compare->add_option("--ignore", opt->ignore,
-                      "Fields to leave out, comma-separated, besides timings_ms: a key at any depth (config) or a "
+                      "Fields to leave out, comma-separated, besides the times (timings_ms, time_ms): a key at any depth (config) or a "
                       "dotted path (objects.grasps.arm, input.path)");
   compare->add_option("--format", opt->format, "text (default: one line per difference) or json")
       ->check(CLI::IsMember({"text", "json"}));

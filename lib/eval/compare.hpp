@@ -15,10 +15,11 @@ struct CompareTolerances {
   double rad = 1e-4;   ///< angles and directions (keys ending _rad, normals, axes, quaternions, rotations)
   double rank = 1e-4;  ///< equation (1)'s rank and its terms (rank, r1, r2, terms)
   double other = 1e-4; ///< any other non-integer number (integers, strings and booleans must be equal)
-  /// Fields left out: a name without a dot matches that key at any depth
+  /// Fields left out (by default the measured times, which differ on every run):
+  /// a name without a dot matches that key at any depth
   /// ("timings_ms", "config"); a dotted path matches that field and all below
   /// it, array positions left out ("objects.grasps.arm", "input.path").
-  std::vector<std::string> ignore = {"timings_ms"};
+  std::vector<std::string> ignore = {"timings_ms", "time_ms"};
 };
 
 struct Difference {

@@ -3,6 +3,8 @@
 #include <sys/wait.h>
 
 #include <catch2/catch.hpp>
+#include <algorithm>
+#include <filesystem>
 #include <fstream>
 
 #include "eval/compare.hpp"
@@ -134,4 +136,28 @@ TEST_CASE("cli compare: exit 0 equal, 1 differ, 2 bad input; json report", "[com
   CHECK(out.find("broken.json") != std::string::npos);
   CHECK(cli("compare " + golden + " " + tmp.file("missing.json"), &out) == 2);
   CHECK(std::count(out.begin(), out.end(), '\n') == 1);
+}
+
+// Issue 19's acceptance: compare passes an unchanged batch of the bundled
+// objects and catches a changed ranking weight in it (paper's method: its
+// ranking uses the weights on every object).
+TEST_CASE("cli compare: a batch of the bundled objects, unchanged and with a changed weight", "[compare][cli][batch]") {
+  test::TempDir tmp;
+  // Every third object of the bundled set, as a manifest.
+  std::string manifest;
+  std::vector<std::string> clouds;
+  for (const auto& e : std::filesystem::directory_iterator(test::source_path("data/samples/objects")))
+    if (e.path().extension() == ".pcd") clouds.push_back(e.path().string());
+  std::sort(clouds.begin(), clouds.end());
+  for (std::size_t i = 0; i < clouds.size(); i += 3) manifest += clouds[i] + "\n";
+  test::write_bytes(tmp.file("objects.txt"), manifest);
+  const std::string batch = "batch " + tmp.file("objects.txt") + " -q -j 2 --set grasp.method=paper -o ";
+  REQUIRE(cli(batch + tmp.file("golden.jsonl")) % 3 == 0);  // 0, or 3 when some cloud has no grasp
+  REQUIRE(cli(batch + tmp.file("again.jsonl")) % 3 == 0);
+  REQUIRE(cli(batch + tmp.file("w1.jsonl") + " --set grasp.w1=2") % 3 == 0);
+  std::string out;
+  CHECK(cli("compare " + tmp.file("golden.jsonl") + " " + tmp.file("again.jsonl"), &out) == 0);
+  CHECK(out.find("equal within tolerance: " + std::to_string((clouds.size() + 2) / 3) + " clouds") != std::string::npos);
+  CHECK(cli("compare " + tmp.file("golden.jsonl") + " " + tmp.file("w1.jsonl") + " --ignore config,config_id", &out) == 1);
+  CHECK(out.find("rank") != std::string::npos);
 }

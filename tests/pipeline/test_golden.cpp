@@ -47,7 +47,7 @@ json fresh(const std::string& sample, const std::vector<std::string>& extra = {}
 std::vector<std::string> compare(const json& golden, const json& now) {
   geograsp::CompareTolerances tol;
   tol.m = 1e-3, tol.rad = 1e-3, tol.rank = 1e-3, tol.other = 1e-3;
-  tol.ignore = {"timings_ms", "config"};
+  tol.ignore = {"timings_ms", "time_ms", "config"};
   std::vector<std::string> diffs;
   for (const geograsp::Difference& d : geograsp::compare_documents(golden, now, tol).differences)
     diffs.push_back(geograsp::describe(d));
