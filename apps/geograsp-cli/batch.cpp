@@ -372,8 +372,7 @@ void setup_batch(CLI::App& app, int& status) {
   batch->add_flag("-v,--verbose", opt->verbose, "A log line per cloud");
   batch->add_flag("-q,--quiet", opt->quiet, "No progress and no summary table; errors only");
   batch->callback([opt, &status] {
-    if (opt->verbose) spdlog::set_level(spdlog::level::debug);
-    if (opt->quiet) spdlog::set_level(spdlog::level::err);
+    set_verbosity(opt->verbose, opt->quiet);
     status = run_batch(*opt);
   });
 }

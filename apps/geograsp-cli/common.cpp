@@ -1,5 +1,7 @@
 #include "common.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -144,6 +146,11 @@ void pretty(const json& v, int indent, std::string& out) {
   }
 }
 }  // namespace
+
+void set_verbosity(bool verbose, bool quiet) {
+  if (verbose) spdlog::set_level(spdlog::level::debug);
+  if (quiet) spdlog::set_level(spdlog::level::err);
+}
 
 std::string pretty(const json& v) {
   std::string out;

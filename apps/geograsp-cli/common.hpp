@@ -58,6 +58,9 @@ using Extend = std::function<void(const geograsp::SceneResult&, nlohmann::json&)
 CloudRun run_cloud(const std::string& path, const geograsp::Settings& settings, const CloudOutputs& outputs = {},
                    const Extend& extend = nullptr);
 
+/// The log level a subcommand's -v / -q ask for (info when neither).
+void set_verbosity(bool verbose, bool quiet);
+
 /// Two-space indents, arrays of numbers on one line.
 std::string pretty(const nlohmann::json& value);
 

@@ -169,8 +169,7 @@ void setup_grasp(CLI::App& app, int& status) {
   grasp->add_flag("-v,--verbose", opt->verbose, "More log lines on stderr");
   grasp->add_flag("-q,--quiet", opt->quiet, "Only errors on stderr");
   grasp->callback([opt, &status] {
-    if (opt->verbose) spdlog::set_level(spdlog::level::debug);
-    if (opt->quiet) spdlog::set_level(spdlog::level::err);
+    set_verbosity(opt->verbose, opt->quiet);
     status = run_grasp(*opt);
   });
 }

@@ -95,7 +95,7 @@ void setup_merge(CLI::App& app, int& status) {
                     "Write the HTML report of all records (as batch --report, without thumbnails)");
   merge->add_flag("-q,--quiet", opt->quiet, "No summary table on stderr");
   merge->callback([opt, &status] {
-    if (opt->quiet) spdlog::set_level(spdlog::level::err);
+    set_verbosity(false, opt->quiet);
     status = run_merge(*opt);
   });
 }

@@ -172,7 +172,7 @@ std::pair<int, int> parse_shard(const std::string& text) {
 
 std::string config_id(const json& config) {
   std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : config.dump(-1, ' ', false, json::error_handler_t::replace)) h = (h ^ c) * 1099511628211ull;
+  for (unsigned char c : json_text(config)) h = (h ^ c) * 1099511628211ull;
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
   return buf;

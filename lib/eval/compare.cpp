@@ -7,6 +7,8 @@
 #include <map>
 #include <set>
 
+#include "geograsp/json.hpp"
+
 namespace geograsp {
 namespace {
 
@@ -284,10 +286,7 @@ Comparison compare_documents(const json& golden, const json& now, const CompareT
 }
 
 std::string describe(const Difference& d) {
-  auto show = [](const json& v) {
-    std::string s = v.dump(-1, ' ', false, json::error_handler_t::replace);
-    return s.size() > 80 ? s.substr(0, 77) + "..." : s;
-  };
+  auto show = [](const json& v) { return json_excerpt(v, 80); };
   std::string where = d.cloud;
   if (!d.object.empty()) where += (where.empty() ? "" : ": ") + d.object;
   if (!d.field.empty()) where += (where.empty() ? "" : ": ") + d.field;

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "geograsp/errors.hpp"
+#include "geograsp/json.hpp"
 #include "robot/profiles.hpp"
 
 namespace geograsp {
@@ -15,10 +16,7 @@ namespace {
 
 using nlohmann::json;
 
-std::string show(const json& v) {
-  std::string s = v.dump(-1, ' ', false, json::error_handler_t::replace);
-  return s.size() > 60 ? s.substr(0, 57) + "..." : s;
-}
+std::string show(const json& v) { return json_excerpt(v, 60); }
 
 std::string last_segment(const std::string& key) {
   return key.substr(key.rfind('.') + 1);

@@ -159,7 +159,7 @@ json scene_json(const LoadedCloud& in, const SceneResult& r, const Settings& s) 
                 {"fields", in.fields},
                 {"points", r.points},
                 {"finite_points", r.finite_points},
-                {"cropped_points", r.cropped_points},
+                {"cropped_points", r.cropped.size()},
                 {"width", in.cloud.width},
                 {"height", in.cloud.height},
                 {"organized", in.cloud.organized()},
@@ -199,6 +199,11 @@ json scene_json(const LoadedCloud& in, const SceneResult& r, const Settings& s) 
 
 std::string json_text(const json& value) {
   return value.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+std::string json_excerpt(const json& value, std::size_t max_chars) {
+  const std::string s = json_text(value);
+  return s.size() > max_chars && max_chars >= 3 ? s.substr(0, max_chars - 3) + "..." : s;
 }
 
 json error_json(const std::string& path, const std::string& message) {

@@ -244,7 +244,6 @@ SceneResult compute_grasps(const Cloud& cloud, const CameraFrame& frame, const S
   t = Clock::now();
   out.cropped = crop(pts, s.crop);
   const std::vector<std::uint32_t>& cropped = out.cropped;
-  out.cropped_points = cropped.size();
   out.times.crop_ms = ms_since(t);
   if (out.finite_points == 0)
     out.warnings.push_back("the cloud has no finite point");

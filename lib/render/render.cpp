@@ -150,10 +150,6 @@ std::string rank_text(const ObjectResult& o) {
 
 }  // namespace
 
-View fit_view(const SceneResult& result, const Settings& settings, int width_px, int height_px) {
-  return fit(result.points_camera, point_colours(result), result, settings, width_px, height_px);
-}
-
 std::string render_png(const LoadedCloud& input, const SceneResult& result, const Settings& settings, int width_px,
                        int height_px, bool labels, View* used) {
   if (width_px < 16 || height_px < 16 || width_px > 8192 || height_px > 8192)

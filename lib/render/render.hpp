@@ -33,10 +33,6 @@ inline constexpr std::uint32_t kAxisX = 0xe00000, kAxisY = 0x00b000, kAxisZ = 0x
 std::uint32_t object(int k);
 }  // namespace colours
 
-/// The view `settings.view` asks for ("camera" or "side"), fitted so that the
-/// scene (points inside the crop box) fills the image with a margin.
-View fit_view(const SceneResult& result, const Settings& settings, int width_px, int height_px);
-
 /// The picture as PNG bytes: points as depth-shaded splats (table grey, each
 /// object in its colour), each best grasp's contacts as discs (thumb magenta,
 /// finger cyan) joined by the contact line, the palm axes (X red, Y green,

@@ -382,31 +382,19 @@ def compute_grasps(points, colors=None, settings: Optional[Settings] = None, *, 
     arr = np.asarray(points)
     if arr.dtype not in (np.float32, np.float64):
         raise InputError(f"{name}: points must be float32 or float64, not {arr.dtype}")
-    height, width = 1, 0
+    # The image grid (height, width), or None for an unorganized cloud.
     if arr.ndim == 3 and arr.shape[2] == 3:
-        if organized is False:
-            height = 1
-        else:
-            height, width = arr.shape[0], arr.shape[1]
-        shape = arr.shape[:2] if organized is not False else (arr.shape[0] * arr.shape[1],)
-        arr = arr.reshape(-1, 3)
+        grid = None if organized is False else arr.shape[:2]
     elif arr.ndim == 2 and arr.shape[1] == 3:
-        shape = (arr.shape[0],)
-        if organized not in (None, False):
-            height, width = int(organized[0]), int(organized[1])
-            shape = (height, width)
+        grid = None if organized in (None, False) else (int(organized[0]), int(organized[1]))
     else:
         raise InputError(f"{name}: points must be N x 3 or H x W x 3, not {arr.shape}")
-    flat = np.ascontiguousarray(arr, dtype=np.float32)
-    if flat.shape[0] == 0:
-        raise InputError(f"{name}: no points")
-    rgba = None
-    if colors is not None:
+    flat = np.ascontiguousarray(arr.reshape(-1, 3), dtype=np.float32)
+    if colors is not None:  # checked, not used: the method uses the geometry alone
         c = np.asarray(colors)
-        if c.dtype == np.uint32:
-            rgba = np.ascontiguousarray(c.reshape(-1))
-        else:
-            c = c.reshape(-1, 3).astype(np.uint32)
-            rgba = np.ascontiguousarray((0xFF << 24) | (c[:, 0] << 16) | (c[:, 1] << 8) | c[:, 2], dtype=np.uint32)
-    text, labels, indices = _geograsp.compute(flat, rgba, width, height, viewpoint, s._native, name, fmt, fields)
-    return Result(text, labels, indices, flat, shape)
+        rows = c.size if c.dtype == np.uint32 else c.reshape(-1, 3).shape[0]
+        if rows != flat.shape[0]:
+            raise InputError(f"{name}: colors must have one row per point")
+    height, width = grid if grid is not None else (1, 0)
+    text, labels, indices = _geograsp.compute(flat, width, height, viewpoint, s._native, name, fmt, fields)
+    return Result(text, labels, indices, flat, grid if grid is not None else (flat.shape[0],))

@@ -24,7 +24,6 @@ PyObject* g_input_error = nullptr;   // geograsp.InputError(Error, ValueError)
 PyObject* g_config_error = nullptr;  // geograsp.ConfigError(Error, ValueError)
 
 using Points = py::array_t<float, py::array::c_style | py::array::forcecast>;
-using Colours = py::array_t<std::uint32_t, py::array::c_style | py::array::forcecast>;
 using Matrix = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
 py::array_t<double> to_array(const Eigen::Isometry3d& T) {
@@ -64,7 +63,7 @@ py::dict cloud_dict(const geograsp::LoadedCloud& in) {
 
 // The whole method on (N, 3) float32 points; returns the CLI's document as
 // JSON text, the per-point labels and each object's input indices.
-py::tuple compute(const Points& points, const py::object& rgba, std::uint32_t width, std::uint32_t height,
+py::tuple compute(const Points& points, std::uint32_t width, std::uint32_t height,
                   const py::object& viewpoint, const geograsp::Settings& shared, const std::string& name,
                   const std::string& format, const std::vector<std::string>& fields) {
   const geograsp::Settings settings = shared;  // another Python thread may change the object meanwhile
@@ -81,12 +80,6 @@ py::tuple compute(const Points& points, const py::object& rgba, std::uint32_t wi
                                          std::to_string(std::int64_t(settings.input.max_points)) + ")");
   c.points.resize(n);
   if (n) std::memcpy(static_cast<void*>(c.points.data()), points.data(), n * sizeof(geograsp::Vec3));
-  // Colours: checked, not copied; the method uses the geometry alone.
-  if (!rgba.is_none()) {
-    const Colours colours = rgba.cast<Colours>();
-    if (colours.ndim() != 1 || std::size_t(colours.shape(0)) != n)
-      throw geograsp::InputError(name, "colors must have one row per point");
-  }
   if (height > 1) {
     if (std::size_t(width) * height != n)
       throw geograsp::InputError(name, "organized as " + std::to_string(height) + " x " + std::to_string(width) +
@@ -173,6 +166,6 @@ PYBIND11_MODULE(_geograsp, m) {
     }
     return cloud_dict(in);
   });
-  m.def("compute", &compute, py::arg("points"), py::arg("rgba"), py::arg("width"), py::arg("height"),
+  m.def("compute", &compute, py::arg("points"), py::arg("width"), py::arg("height"),
         py::arg("viewpoint"), py::arg("settings"), py::arg("name"), py::arg("format"), py::arg("fields"));
 }

@@ -152,7 +152,7 @@ TEST_CASE("VIEWPOINT: a viewer convention is ignored, a real pose is honoured", 
   const test::Run forced =
       test::run_file(test::sample("table_scene_mug_stereo_textured.pcd"), {"input.viewpoint=honour"});
   CHECK(forced.result.frame.source == "viewpoint");
-  CHECK(forced.result.cropped_points == 0);  // everything behind the camera
+  CHECK(forced.result.cropped.empty());  // everything behind the camera
 
   // A cloud written in a rotated frame with its true sensor pose in VIEWPOINT
   // gives the same grasps as the camera-frame original.

@@ -23,6 +23,8 @@ nlohmann::json json_number(double v);
 /// Compact JSON text. Strings that are not UTF-8 (file names, words quoted from a
 /// broken file) are written with U+FFFD in place of the bad bytes instead of throwing.
 std::string json_text(const nlohmann::json& value);
+/// json_text cut to at most `max_chars` (ending "..."), for quoting a value in a message.
+std::string json_excerpt(const nlohmann::json& value, std::size_t max_chars);
 /// [x, y, z], each as json_number().
 nlohmann::json json_point(const Eigen::Vector3d& p);
 

@@ -69,7 +69,7 @@ struct StageTimes {
 
 struct SceneResult {
   CameraFrame frame;
-  std::size_t points = 0, finite_points = 0, cropped_points = 0;
+  std::size_t points = 0, finite_points = 0;
   std::string table_source;            ///< "ransac", "fallback" (no table found) or "disabled"
   TableFit table;                      ///< the RANSAC result (when run)
   Vec3 table_normal = Vec3(0, -1, 0);  ///< camera frame, towards the camera: the one the rules used
