@@ -64,7 +64,13 @@ int run_compare(CompareOptions opt) {
     spdlog::error("{}", e.what());
     return kExitUsage;  // 2: bad input
   }
-  const geograsp::Comparison c = geograsp::compare_records(golden, now, opt.tol);
+  geograsp::Comparison c;
+  try {
+    c = geograsp::compare_records(golden, now, opt.tol);
+  } catch (const nlohmann::json::exception& e) {  // e.g. an object id that is not a number
+    spdlog::error("{} or {}: not a geograsp document: {}", opt.golden, opt.now, e.what());
+    return kExitUsage;  // 2: bad input
+  }
   if (opt.format == "json") {
     json diffs = json::array();
     for (const geograsp::Difference& d : c.differences)

@@ -136,6 +136,11 @@ TEST_CASE("cli compare: exit 0 equal, 1 differ, 2 bad input; json report", "[com
   CHECK(out.find("broken.json") != std::string::npos);
   CHECK(cli("compare " + golden + " " + tmp.file("missing.json"), &out) == 2);
   CHECK(std::count(out.begin(), out.end(), '\n') == 1);
+  json odd = golden_doc();  // JSON, but not a geograsp document where it matters
+  odd["objects"][0]["id"] = "zero";
+  test::write_bytes(tmp.file("odd.json"), odd.dump());
+  CHECK(cli("compare " + golden + " " + tmp.file("odd.json"), &out) == 2);
+  CHECK(out.find("not a geograsp document") != std::string::npos);
 }
 
 // Issue 19's acceptance: compare passes an unchanged batch of the bundled
