@@ -1,5 +1,7 @@
 #include "core/centre_line.hpp"
 
+#include "core/grasping_areas.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -11,24 +13,6 @@ using P2 = Eigen::Vector2f;
 
 float cross(const P2& o, const P2& a, const P2& b) {
   return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
-}
-
-// Convex hull, counter-clockwise, no repeated first vertex (Andrew's monotone chain).
-std::vector<P2> convex_hull(std::vector<P2> p) {
-  std::sort(p.begin(), p.end(), [](const P2& a, const P2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
-  if (p.size() < 3) return p;
-  std::vector<P2> h(2 * p.size());
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
-    h[k++] = p[i];
-  }
-  for (std::size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
-    while (k >= t && cross(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
-    h[k++] = p[i - 1];
-  }
-  h.resize(k - 1);
-  return h;
 }
 
 struct Hit {
@@ -103,16 +87,9 @@ CentreLine best_centre_line(const std::vector<Vec3>& pts, const std::vector<std:
   for (std::size_t i = 0; i < hull.size(); ++i)
     inside = inside && cross(hull[i], hull[(i + 1) % hull.size()], P2::Zero()) > 0;
   if (!inside) {
-    double area2 = 0;
-    Eigen::Vector2d g = Eigen::Vector2d::Zero();
-    for (std::size_t i = 0; i < hull.size(); ++i) {
-      const P2 &a = hull[i], &b = hull[(i + 1) % hull.size()];
-      const double w = double(a.x()) * double(b.y()) - double(b.x()) * double(a.y());
-      area2 += w;
-      g += w * (a + b).cast<double>();
-    }
-    if (!(area2 > 1e-12)) return best;
-    const P2 shift = (g / (3.0 * area2)).cast<float>();
+    const PolygonMoments section_moments = polygon_moments(hull);
+    if (!(section_moments.area > 0.5e-12)) return best;
+    const P2 shift = section_moments.centroid.cast<float>();
     for (P2& h : hull) h -= shift;
     centre = c + shift.x() * e1 + shift.y() * e2;
   }
@@ -143,6 +120,29 @@ CentreLine best_centre_line(const std::vector<Vec3>& pts, const std::vector<std:
     best.contacts = {p1, p2};
     best.normals = {lo.normal.x() * e1 + lo.normal.y() * e2, hi.normal.x() * e1 + hi.normal.y() * e2};
     best.worst_angle_rad = worst;
+    best.cost = cost;
+  }
+  best.narrowest_m = narrowest;
+  return best;
+}
+
+CentreLine best_line_near(const std::vector<Vec3>& pts, const Vec3& centre, const Vec3& axis,
+                          const Vec3& first_direction, const std::optional<Plane>& table, float cutting_distance_m,
+                          const CentreLineSettings& s) {
+  CentreLine best;
+  const Vec3 v = axis.normalized();
+  double narrowest = 0;
+  for (std::int64_t k = 0; k < std::max<std::int64_t>(1, s.planes); ++k) {
+    // 0, +step, -step, +2 step ...: the centre's plane first, and it wins ties.
+    const double offset = (k % 2 == 1 ? 1.0 : -1.0) * double((k + 1) / 2) * s.plane_step_m;
+    const Vec3 c = centre + float(offset) * v;
+    const std::vector<std::uint32_t> cut = cutting_cloud(pts, cutting_plane(c, v), cutting_distance_m);
+    CentreLine line = best_centre_line(pts, cut, c, v, first_direction, table, s);
+    if (line.narrowest_m > 0 && (narrowest == 0 || line.narrowest_m < narrowest)) narrowest = line.narrowest_m;
+    if (!line.found) continue;
+    line.cost += s.offset_weight_rad_per_m * std::abs(offset);
+    line.offset_m = offset;
+    if (!best.found || line.cost < best.cost) best = line;
   }
   best.narrowest_m = narrowest;
   return best;

@@ -31,6 +31,9 @@ struct CentreLineSettings {
   double max_width_m = 0.177;           ///< wider lines do not fit the hand (and the opening of the fingertips)
   double max_tilt_rad = 0.175;          ///< lines at most this steep to the table (when there is one)
   double width_weight_rad_per_m = 1.0;  ///< cost = worst angle + this x width: narrower wins near-ties
+  std::int64_t planes = 3;              ///< best_line_near: cutting planes, the centre's, then +-1, +-2 ... steps along the axis
+  double plane_step_m = 0.01;           ///< best_line_near: between two cutting planes
+  double offset_weight_rad_per_m = 5.0; ///< best_line_near: cost added per metre of a plane's offset from the centre
 };
 
 struct CentreLine {
@@ -40,6 +43,8 @@ struct CentreLine {
   std::array<Vec3, 2> normals{Vec3::Zero(), Vec3::Zero()};   ///< outward unit normals of the cross-section's hull there
   double worst_angle_rad = 0;              ///< the larger angle between the line and a normal
   double narrowest_m = 0;                  ///< the narrowest line not too steep, kept or not (0: none)
+  double cost = 0;                         ///< worst angle + width_weight x width (+ offset_weight x offset)
+  double offset_m = 0;                     ///< best_line_near: of its cutting plane from the centre, along the axis
 };
 
 /// The most antipodal line through `centre` inside the cutting plane (normal
@@ -49,5 +54,14 @@ struct CentreLine {
 CentreLine best_centre_line(const std::vector<Vec3>& points, const std::vector<std::uint32_t>& cut,
                             const Vec3& centre, const Vec3& axis, const Vec3& first_direction,
                             const std::optional<Plane>& table, const CentreLineSettings& settings);
+
+/// best_centre_line in `planes` cutting planes perpendicular to the axis, at
+/// 0, +-plane_step_m, +-2 plane_step_m ... from `centre` (each with its own
+/// cutting cloud, the points within cutting_distance_m): the lowest cost, a
+/// plane's offset costing offset_weight_rad_per_m per metre. Near a slope
+/// (the shoulder of a bottle) or a feature, a neighbouring plane can hold.
+CentreLine best_line_near(const std::vector<Vec3>& points, const Vec3& centre, const Vec3& axis,
+                          const Vec3& first_direction, const std::optional<Plane>& table, float cutting_distance_m,
+                          const CentreLineSettings& settings);
 
 }  // namespace geograsp

@@ -129,4 +129,55 @@ Completion complete_by_symmetry(const std::vector<Vec3>& pts, const Vec3& c, con
   return out;
 }
 
+Vec3 supported_centre(const std::vector<Vec3>& pts, const Plane& table, double slice_m, const Vec3& fallback) {
+  using P2 = Eigen::Vector2f;
+  const Vec3 n = table.normal.normalized(), t1 = n.unitOrthogonal(), t2 = n.cross(t1);
+  float top = 0, u_lo = std::numeric_limits<float>::max(), u_hi = -u_lo;
+  for (const Vec3& p : pts) {
+    top = std::max(top, table.signed_distance(p));
+    u_lo = std::min(u_lo, p.dot(t1)), u_hi = std::max(u_hi, p.dot(t1));
+  }
+  if (!(top > 0) || !(slice_m > 0)) return fallback;
+  Vec3 c = fallback - (table.signed_distance(fallback) - 0.5f * top) * n;  // half way up
+  // A grid of slices (height) by columns (along t1), both slice_m wide; each
+  // cell keeps the lowest and highest t2 of its points. The hull of a shadow
+  // passes through those extremes (to within a column at its two ends).
+  const int slices = std::clamp(int(std::ceil(double(top) / slice_m)), 1, 256);
+  const int columns = std::clamp(int(double(u_hi - u_lo) / slice_m) + 1, 1, 256);
+  const float thickness = top / float(slices), width = std::max((u_hi - u_lo) / float(columns), 1e-6f);
+  const float inf = std::numeric_limits<float>::infinity();
+  std::vector<float> lo(std::size_t(slices) * std::size_t(columns), inf), hi(lo.size(), -inf);
+  for (const Vec3& p : pts) {
+    const int k = std::clamp(int(table.signed_distance(p) / thickness), 0, slices - 1);
+    const int j = std::clamp(int((p.dot(t1) - u_lo) / width), 0, columns - 1);
+    const std::size_t cell = std::size_t(k) * std::size_t(columns) + std::size_t(j);
+    lo[cell] = std::min(lo[cell], p.dot(t2)), hi[cell] = std::max(hi[cell], p.dot(t2));
+  }
+  // From the top down, each shadow is the one above it and the slice's points.
+  std::vector<float> shadow_lo(std::size_t(columns), inf), shadow_hi(std::size_t(columns), -inf);
+  std::vector<P2> extremes;
+  double volume = 0;
+  Eigen::Vector2d weighted = Eigen::Vector2d::Zero();
+  for (int k = slices - 1; k >= 0; --k) {
+    extremes.clear();
+    for (int j = 0; j < columns; ++j) {
+      const std::size_t cell = std::size_t(k) * std::size_t(columns) + std::size_t(j);
+      shadow_lo[std::size_t(j)] = std::min(shadow_lo[std::size_t(j)], lo[cell]);
+      shadow_hi[std::size_t(j)] = std::max(shadow_hi[std::size_t(j)], hi[cell]);
+      if (!(shadow_lo[std::size_t(j)] <= shadow_hi[std::size_t(j)])) continue;
+      const float u = u_lo + (float(j) + 0.5f) * width;
+      extremes.emplace_back(u, shadow_lo[std::size_t(j)]);
+      if (shadow_hi[std::size_t(j)] > shadow_lo[std::size_t(j)]) extremes.emplace_back(u, shadow_hi[std::size_t(j)]);
+    }
+    const std::vector<P2> hull = convex_hull_of_sorted(extremes);
+    if (hull.size() < 3) continue;
+    const PolygonMoments m = polygon_moments(hull);
+    volume += m.area;
+    weighted += m.area * m.centroid;
+  }
+  if (!(volume > 0)) return c;
+  const Eigen::Vector2d g = weighted / volume;
+  return c + (float(g.x()) - c.dot(t1)) * t1 + (float(g.y()) - c.dot(t2)) * t2;
+}
+
 }  // namespace geograsp

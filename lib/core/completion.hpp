@@ -56,4 +56,13 @@ struct Completion {
 Completion complete_by_symmetry(const std::vector<Vec3>& points, const Vec3& centroid, const Vec3& table_normal,
                                 const ViewDepth& view, const SymmetrySettings& settings);
 
+/// The centre of an object standing on `table`: half way up its top (the
+/// camera sees the top, not the bottom), and across the table the centroid of
+/// its volume, taken as a stack of slices `slice_m` thick, each the convex hull
+/// of the shadow of everything above it (what stands on the table rests on
+/// what is below). Closer to the centre of mass than the points' centroid,
+/// which the visible side and the points' density pull. `fallback` when the
+/// points have no height above the table.
+Vec3 supported_centre(const std::vector<Vec3>& points, const Plane& table, double slice_m, const Vec3& fallback);
+
 }  // namespace geograsp

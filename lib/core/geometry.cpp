@@ -1,6 +1,7 @@
 #include "core/geometry.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 
 namespace geograsp {
 
@@ -26,6 +27,50 @@ Moments moments(const std::vector<Vec3>& points, const std::vector<std::uint32_t
 Eigen3 eigen_decompose(const Eigen::Matrix3d& covariance) {
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
   return {solver.eigenvalues(), solver.eigenvectors()};
+}
+
+namespace {
+float cross(const Eigen::Vector2f& o, const Eigen::Vector2f& a, const Eigen::Vector2f& b) {
+  return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+}
+}  // namespace
+
+std::vector<Eigen::Vector2f> convex_hull(std::vector<Eigen::Vector2f> p) {
+  using P2 = Eigen::Vector2f;
+  std::sort(p.begin(), p.end(), [](const P2& a, const P2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  return convex_hull_of_sorted(p);
+}
+
+std::vector<Eigen::Vector2f> convex_hull_of_sorted(const std::vector<Eigen::Vector2f>& p) {
+  using P2 = Eigen::Vector2f;
+  if (p.size() < 3) return p;
+  std::vector<P2> h(2 * p.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (std::size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
+    h[k++] = p[i - 1];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+PolygonMoments polygon_moments(const std::vector<Eigen::Vector2f>& polygon) {
+  PolygonMoments m;
+  double area2 = 0;
+  Eigen::Vector2d g = Eigen::Vector2d::Zero();
+  for (std::size_t i = 0; i < polygon.size(); ++i) {
+    const Eigen::Vector2f &a = polygon[i], &b = polygon[(i + 1) % polygon.size()];
+    const double w = double(a.x()) * double(b.y()) - double(b.x()) * double(a.y());
+    area2 += w;
+    g += w * (a + b).cast<double>();
+  }
+  m.area = 0.5 * area2;
+  if (area2 != 0) m.centroid = g / (3.0 * area2);
+  return m;
 }
 
 }  // namespace geograsp

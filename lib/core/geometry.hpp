@@ -27,4 +27,17 @@ struct Eigen3 {
 };
 Eigen3 eigen_decompose(const Eigen::Matrix3d& covariance);
 
+/// Convex hull of points in a plane, counter-clockwise, without repeating the
+/// first vertex (Andrew's monotone chain); fewer than 3 points come back as given.
+std::vector<Eigen::Vector2f> convex_hull(std::vector<Eigen::Vector2f> points);
+/// The same for points already sorted by x, then y.
+std::vector<Eigen::Vector2f> convex_hull_of_sorted(const std::vector<Eigen::Vector2f>& points);
+
+/// Area and centroid of a simple polygon (counter-clockwise: positive area).
+struct PolygonMoments {
+  double area = 0;
+  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+};
+PolygonMoments polygon_moments(const std::vector<Eigen::Vector2f>& polygon);
+
 }  // namespace geograsp

@@ -70,6 +70,9 @@ CentreLineSettings line_settings(const GraspSettings& s, const SceneView& scene)
   l.normal_window_m = s.line_normal_window_m;
   l.max_tilt_rad = s.line_max_tilt_rad;
   l.width_weight_rad_per_m = s.line_width_weight_rad_per_m;
+  l.planes = s.line_planes;
+  l.plane_step_m = s.line_plane_step_m;
+  l.offset_weight_rad_per_m = s.line_offset_weight_rad_per_m;
   l.max_width_m = s.max_amplitude_m;
   l.tip_radius_m = scene.tip_radius_m;
   return l;
@@ -138,11 +141,9 @@ ObjectResult grasp_object(const std::vector<Vec3>& raw, const Vec3& table_normal
     o.completion = {c.mirrored, c.offset_m, c.violations};
     pts = std::move(c.points);
     if (c.mirrored) o.axis = object_axis(pts, table_normal);
-    // The object stands on the table: its centre is half way up (the view sees
-    // its top, not its bottom).
-    float top = 0;
-    for (const Vec3& p : pts) top = std::max(top, scene.table->signed_distance(p));
-    o.axis.centroid -= (scene.table->signed_distance(o.axis.centroid) - 0.5f * top) * scene.table->normal;
+    // The object stands on the table: its centre is half way up, across the
+    // table its volume's (completion.hpp).
+    o.axis.centroid = supported_centre(pts, *scene.table, s.centre_slice_m, o.axis.centroid);
   }
   if (o.axis.degenerate) return finish(ObjectStatus::degenerate, "all points coincide");
   const Plane gamma = cutting_plane(o.axis.centroid, o.axis.axis);
@@ -158,8 +159,8 @@ ObjectResult grasp_object(const std::vector<Vec3>& raw, const Vec3& table_normal
   if (completed && scene.table) {
     // 5-9, ours: the most antipodal line through the centre of the completed
     // cross-section (centre_line.hpp); its contacts are the grasp.
-    const CentreLine line =
-        best_centre_line(pts, cut, o.axis.centroid, o.axis.axis, o.initial.direction, scene.table, line_settings(s, scene));
+    const CentreLine line = best_line_near(pts, o.axis.centroid, o.axis.axis, o.initial.direction, scene.table,
+                                           float(s.cutting_plane_distance_m), line_settings(s, scene));
     if (line.found) {
       o.has_initial = true;
       o.initial.direction = line.direction;

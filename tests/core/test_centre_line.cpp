@@ -113,3 +113,44 @@ TEST_CASE("centre line: a centre outside the cross-section uses the section's ow
   REQUIRE(l.found);
   for (const Vec3& p : l.contacts) CHECK(p.y() < 0.0f);  // on the arc's side, not behind it
 }
+
+TEST_CASE("centre line: a cutting plane beside the centre's holds where the centre's does not", "[centre-line]") {
+  // A 60 x 40 mm box, 70 mm tall, with a 200 x 200 mm flange from 44 to 56 mm:
+  // its centre's plane (50 mm) cuts the flange, wider than the hand in every
+  // direction; 1 cm above and below, the box's faces are in reach.
+  std::vector<Vec3> pts;
+  for (int mm = 30; mm <= 70; ++mm) {
+    const float z = float(mm) * 0.001f;
+    for (const Vec3& p : mm < 44 || mm > 56 ? rectangle(0.06f, 0.04f, z) : rectangle(0.20f, 0.20f, z)) pts.push_back(p);
+  }
+  const Vec3 centre(0, 0, 0.05f);
+  CentreLineSettings s;
+  s.planes = 1;
+  const CentreLine one = best_line_near(pts, centre, Vec3::UnitZ(), Vec3::UnitX(), kTable, 0.004f, s);
+  CHECK_FALSE(one.found);
+  CHECK(one.narrowest_m > s.max_width_m);
+  s.planes = 3;
+  const CentreLine three = best_line_near(pts, centre, Vec3::UnitZ(), Vec3::UnitX(), kTable, 0.004f, s);
+  REQUIRE(three.found);
+  CHECK(std::abs(three.offset_m) == Approx(0.01));
+  CHECK(three.worst_angle_rad < 0.02);
+  CHECK(angle_deg(three.direction, Vec3::UnitY()) < 1.0);  // across the 40 mm
+  CHECK(three.cost == Approx(three.worst_angle_rad + s.width_weight_rad_per_m * 0.04 + s.offset_weight_rad_per_m * 0.01)
+                         .margin(0.003));
+  for (const Vec3& p : three.contacts) CHECK(p.z() == Approx(0.05f + float(three.offset_m)).margin(1e-4));
+  CHECK(three.narrowest_m == Approx(0.04).margin(0.002));  // the narrowest over all planes
+}
+
+TEST_CASE("centre line: of equally good planes, the centre's wins", "[centre-line]") {
+  std::vector<Vec3> pts;
+  for (int mm = 30; mm <= 70; ++mm)
+    for (const Vec3& p : rectangle(0.06f, 0.04f, float(mm) * 0.001f)) pts.push_back(p);
+  CentreLineSettings s;
+  s.planes = 5;
+  const CentreLine l = best_line_near(pts, Vec3(0, 0, 0.05f), Vec3::UnitZ(), Vec3::UnitX(), kTable, 0.004f, s);
+  REQUIRE(l.found);
+  CHECK(l.offset_m == 0.0);
+  // With no cost for an offset, the first of the equals still wins: the centre's.
+  s.offset_weight_rad_per_m = 0;
+  CHECK(best_line_near(pts, Vec3(0, 0, 0.05f), Vec3::UnitZ(), Vec3::UnitX(), kTable, 0.004f, s).offset_m == 0.0);
+}

@@ -89,6 +89,10 @@ struct GraspSettings {
   double line_normal_window_m = 0.02;  ///< hull edges this near a contact give its normal
   double line_max_tilt_rad = 0.175;    ///< lines at most this steep to the table
   double line_width_weight_rad_per_m = 1.0;  ///< cost = worst closure angle + this x width
+  std::int64_t line_planes = 3;               ///< cutting planes searched around the centre
+  double line_plane_step_m = 0.01;            ///< between two of them, along the axis
+  double line_offset_weight_rad_per_m = 5.0;  ///< cost per metre of a plane's offset from the centre
+  double centre_slice_m = 0.005;              ///< slices of the volume whose centroid is the centre
 };
 
 /// Hand pose (paper, "Estimation of hand pose"). A profile (hand.profile) sets
@@ -329,6 +333,20 @@ void for_each_param(S& s, F&& f) {
     ParamSpec{"rad/m", "completed: a line's cost is its larger closure angle plus this x its width (of two "
                        "equally antipodal lines, the narrower wins).",
               0, 100});
+  f("grasp.line_planes", s.grasp.line_planes,
+    ParamSpec{"", "completed: cutting planes searched for the line, the centre's, then 1, -1, 2, -2 ... "
+                  "grasp.line_plane_step_m along the main axis (1: the centre's only).",
+              1, 21});
+  f("grasp.line_plane_step_m", s.grasp.line_plane_step_m,
+    ParamSpec{"m", "completed: distance between two cutting planes searched for the line.", 0.001, 0.1});
+  f("grasp.line_offset_weight_rad_per_m", s.grasp.line_offset_weight_rad_per_m,
+    ParamSpec{"rad/m", "completed: a line's cost grows by this x its cutting plane's distance from the centre "
+                       "(a plane off the centre must hold better to win).",
+              0, 1000});
+  f("grasp.centre_slice_m", s.grasp.centre_slice_m,
+    ParamSpec{"m", "completed: the object's centre across the table is the centroid of its volume, taken as "
+                   "slices this thick, each the convex hull of the shadow of everything above it.",
+              0.001, 0.1});
   f("grasp.original_filters", s.grasp.original_filters,
     ParamSpec{"",
               "Apply the original implementation's filters, which the paper does not describe: candidates no "
