@@ -1,0 +1,65 @@
+"""scripts/segmentation_eval.py: the counts on constructed labels, and a run on the bundled OSD scenes."""
+import importlib.util
+import os
+import shutil
+
+import numpy as np
+import pytest
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+spec = importlib.util.spec_from_file_location("segmentation_eval", os.path.join(ROOT, "scripts", "segmentation_eval.py"))
+seg = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(seg)
+
+
+def test_counts_on_constructed_labels():
+    # Truth: objects 20..24 of 100 points each, then 100 table points (label 1).
+    truth = np.repeat([20, 21, 22, 23, 24, 1], 100)
+    pred = np.zeros_like(truth)
+    pred[0:100] = 2                 # 20: matched (IoU 1)
+    pred[100:300] = 3               # 21 and 22: one predicted object holds both (and 10 table points):
+    pred[500:510] = 3               # IoU 100 / 210 each, merged, merged
+    pred[300:340] = 4               # 23: 40 + 40 points in two objects: split
+    pred[340:380] = 5
+    pred[400:430] = 6               # 24: 30 of its points only: missed
+    pred[510:600] = 1               # the table predicted as table
+    c = seg.score_scene(truth, pred, 0.5, 20)
+    assert c == {"objects": 5, "matched": 1, "merged": 2, "split": 1, "missed": 1, "predicted": 5}
+    # The same, organized (H x W), with the IoU bar lowered below 0.476: 21 and 22 match.
+    c = seg.score_scene(truth.reshape(6, 100), pred.reshape(6, 100), 0.45, 20)
+    assert c["matched"] == 3 and c["merged"] == 0
+
+
+def test_an_object_predicted_with_table_points_still_matches_above_the_bar():
+    truth = np.repeat([20, 1], 100)
+    pred = np.zeros_like(truth)
+    pred[0:100] = 2
+    pred[100:160] = 2  # 60 table points too: IoU 100 / 160 = 0.625
+    assert seg.score_scene(truth, pred, 0.5, 20)["matched"] == 1
+    assert seg.score_scene(truth, pred, 0.7, 20)["matched"] == 0
+
+
+def test_run_on_the_bundled_osd_scenes(tmp_path, capsys, monkeypatch):
+    real = os.path.join(ROOT, "data", "samples", "real")
+    for name in sorted(os.listdir(real)):
+        if name.startswith("osd_learn"):
+            shutil.copy(os.path.join(real, name), tmp_path / name)
+    (tmp_path / "broken.pcd").write_bytes(b"# not a PCD\n")
+    out = tmp_path / "eval.json"
+    monkeypatch.setattr("sys.argv", ["segmentation_eval.py", str(tmp_path), "--json", str(out), "--per-scene"])
+    assert seg.main() == 1  # the broken file is named and counted as a failure; the others still count
+    err = capsys.readouterr().err
+    assert "broken.pcd" in err
+    import json
+    d = json.load(open(out))
+    assert len(d["scenes"]) == 5
+    t = d["total"]
+    assert t["objects"] == t["matched"] + t["merged"] + t["split"] + t["missed"] > 0
+    assert d["recall"] == pytest.approx(t["matched"] / t["objects"])
+    # A setting reaches the method: no cluster has a million points, so nothing matches.
+    monkeypatch.setattr("sys.argv", ["segmentation_eval.py", str(tmp_path), "--json", str(out),
+                                     "--set", "cluster.min_points=1000000"])
+    seg.main()
+    assert json.load(open(out))["total"]["matched"] == 0
+    monkeypatch.setattr("sys.argv", ["segmentation_eval.py", str(tmp_path), "--set", "cluster.nope=1"])
+    assert seg.main() == 2

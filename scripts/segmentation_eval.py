@@ -1,0 +1,145 @@
+#!/usr/bin/env python3
+"""Segmentation against per-point labels: matched, merged, split and missed objects.
+
+Usage: segmentation_eval.py FOLDER [--set key=value]... [--min-iou 0.5]
+           [--table-labels 1-9] [--object-min-label 20] [--json OUT.json] [--per-scene]
+
+Every PCD or PLY file in FOLDER with a `label` field is run through geograsp
+(the Python module: build with -DGEOGRASP_PYTHON=ON, then PYTHONPATH=build/python,
+or install it), and its objects (labels 2 + k of the result) are compared with
+the file's own labels. The defaults are the Object Segmentation Database's (OSD):
+labels 1-9 are the table, 20 and up are objects, 0 is neither.
+
+A labelled object is
+  matched  when one predicted object overlaps it with IoU >= --min-iou;
+  merged   when not, and the predicted object holding most of its points also
+           holds at least half of another labelled object;
+  split    when not, and predicted objects hold at least half of its points
+           between them (none enough alone);
+  missed   otherwise (mostly table, or no object).
+Prints one line per scene with --per-scene, then the totals; --json writes both.
+Exit status 0, 1 on a file it cannot read (named on stderr, the others still count).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import time
+
+import numpy as np
+
+
+def parse_range(text: str):
+    lo, _, hi = text.partition("-")
+    return int(lo), int(hi or lo)
+
+
+def score_scene(truth: np.ndarray, predicted: np.ndarray, min_iou: float, object_min_label: int):
+    """Counts for one scene; truth and predicted are per-point label arrays of equal length."""
+    truth = truth.reshape(-1).astype(np.int64)
+    predicted = predicted.reshape(-1).astype(np.int64)
+    ids = [int(t) for t in np.unique(truth) if t >= object_min_label]
+    # Overlaps between labelled objects and predicted objects (labels >= 2).
+    on_object = predicted >= 2
+    pred_sizes = {int(p): int(n) for p, n in zip(*np.unique(predicted[on_object], return_counts=True))}
+    overlap = {}  # truth id -> {predicted id: points in both}
+    for t in ids:
+        in_t = truth == t
+        p, n = np.unique(predicted[in_t & on_object], return_counts=True)
+        overlap[t] = {int(a): int(b) for a, b in zip(p, n)}
+    sizes = {t: int(np.count_nonzero(truth == t)) for t in ids}
+    counts = {"objects": len(ids), "matched": 0, "merged": 0, "split": 0, "missed": 0,
+              "predicted": len(pred_sizes)}
+    for t in ids:
+        best_iou = 0.0
+        for p, both in overlap[t].items():
+            best_iou = max(best_iou, both / float(sizes[t] + pred_sizes[p] - both))
+        if best_iou >= min_iou:
+            counts["matched"] += 1
+            continue
+        if overlap[t]:
+            holder = max(overlap[t], key=lambda p: (overlap[t][p], -p))
+            others = [u for u in ids if u != t and overlap[u].get(holder, 0) * 2 >= sizes[u]]
+            if others:
+                counts["merged"] += 1
+                continue
+            if sum(overlap[t].values()) * 2 >= sizes[t]:
+                counts["split"] += 1
+                continue
+        counts["missed"] += 1
+    return counts
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("folder")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="a geograsp setting, as the CLI's --set (repeatable)")
+    ap.add_argument("--min-iou", type=float, default=0.5)
+    ap.add_argument("--table-labels", default="1-9", help="labels of the table (unused but for the report)")
+    ap.add_argument("--object-min-label", type=int, default=20)
+    ap.add_argument("--json", help="write the per-scene and total counts here")
+    ap.add_argument("--per-scene", action="store_true")
+    a = ap.parse_args()
+
+    import geograsp  # after argparse: --help works without the module
+
+    settings = geograsp.Settings()
+    for kv in a.set:
+        key, sep, value = kv.partition("=")
+        if not sep:
+            print(f"segmentation_eval: --set {kv}: expected key=value", file=sys.stderr)
+            return 2
+        try:
+            settings.set(key, value)
+        except (ValueError, geograsp.Error) as e:
+            print(f"segmentation_eval: --set {kv}: {e}", file=sys.stderr)
+            return 2
+    if not os.path.isdir(a.folder):
+        print(f"segmentation_eval: {a.folder}: not a folder", file=sys.stderr)
+        return 2
+    files = sorted(f for f in os.listdir(a.folder) if f.lower().endswith((".pcd", ".ply")))
+    keys = ("objects", "matched", "merged", "split", "missed", "predicted")
+    total = dict.fromkeys(keys, 0)
+    scenes, failed, seconds, clusters_ms = [], 0, 0.0, 0.0
+    for name in files:
+        path = os.path.join(a.folder, name)
+        try:
+            cloud = geograsp.read_cloud(path)
+            if cloud.labels is None:
+                continue
+            t0 = time.perf_counter()
+            result = geograsp.compute_grasps(cloud, settings=settings)
+            seconds += time.perf_counter() - t0
+        except (geograsp.Error, OSError, ValueError) as e:
+            print(f"segmentation_eval: {path}: {e}", file=sys.stderr)
+            failed += 1
+            continue
+        c = score_scene(cloud.labels, result.labels, a.min_iou, a.object_min_label)
+        c["clusters_ms"] = round(result.timings_ms.get("clusters", 0.0), 3)
+        clusters_ms += c["clusters_ms"]
+        scenes.append({"file": name, **c})
+        for k in keys:
+            total[k] += c[k]
+        if a.per_scene:
+            print(f"{name:24s} {c['matched']:3d}/{c['objects']:<3d} merged {c['merged']:2d}  split {c['split']:2d}"
+                  f"  missed {c['missed']:2d}  predicted {c['predicted']:3d}")
+    n = max(total["objects"], 1)
+    print(f"{len(scenes)} scenes, {total['objects']} labelled objects: matched {total['matched']} "
+          f"({total['matched'] / n:.3f}) at IoU >= {a.min_iou}, merged {total['merged']}, split {total['split']}, "
+          f"missed {total['missed']}; {total['predicted']} predicted objects; "
+          f"per scene {clusters_ms / max(len(scenes), 1):.1f} ms in the clusters stage, "
+          f"{1000 * seconds / max(len(scenes), 1):.1f} ms in all")
+    if a.json:
+        with open(a.json, "w") as f:
+            json.dump({"schema": "geograsp-segmentation-eval/1", "folder": a.folder, "min_iou": a.min_iou,
+                       "settings": a.set, "total": total, "recall": total["matched"] / n, "scenes": scenes}, f,
+                      indent=1)
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
