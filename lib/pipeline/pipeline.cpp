@@ -206,10 +206,21 @@ ObjectResult grasp_object(const std::vector<Vec3>& raw, const Vec3& table_normal
   o.pairs_too_wide = ranking.too_wide;
   for (const RankedPair& p : ranking.best) o.grasps.push_back(make_grasp(q1[p.first], q2[p.second], p.score, false));
   if (!o.grasps.empty()) return finish(ObjectStatus::ok, "");
-  if (ranking.too_wide > 0 && ranking.evaluated == 0)
-    return finish(ObjectStatus::too_wide, no_line + "all " + std::to_string(ranking.too_wide) + " pairs are wider than " +
-                                              fmt_m(s.max_amplitude_m) + " (narrowest " + fmt_m(ranking.narrowest_m) +
-                                              ")");
+  if (ranking.too_wide > 0 && ranking.evaluated == 0) {
+    // Every pair is too wide, or the narrower ones failed a filter: either way none fits and holds.
+    if (ranking.filtered == 0 && ranking.unusable == 0)
+      return finish(ObjectStatus::too_wide, no_line + "all " + std::to_string(ranking.too_wide) +
+                                                " pairs are wider than " + fmt_m(s.max_amplitude_m) + " (narrowest " +
+                                                fmt_m(ranking.narrowest_m) + ")");
+    return finish(ObjectStatus::too_wide,
+                  no_line + std::to_string(ranking.too_wide) + " pairs are wider than " + fmt_m(s.max_amplitude_m) +
+                      (ranking.filtered > 0 ? ", " + std::to_string(ranking.filtered) + " narrower ones fail " +
+                                                  (completed ? "force closure near the centroid above the table"
+                                                             : "the original implementation's filters")
+                                            : std::string()) +
+                      (ranking.unusable > 0 ? ", " + std::to_string(ranking.unusable) + " have a contact without a normal"
+                                            : std::string()));
+  }
 
   // 10. No usable pair: the initial points, ranked like any pair.
   const std::vector<std::uint32_t> all_near1 = sphere_points(pts, p1, float(s.normal_radius_m));
