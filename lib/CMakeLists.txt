@@ -44,6 +44,7 @@ add_library(geograsp_core
   robot/hand_pose.cpp
   robot/arm.cpp
   pipeline/validate.cpp
+  pipeline/settings_json.cpp
   pipeline/pipeline.cpp
 )
 geograsp_part(geograsp_core)

@@ -1,189 +1,18 @@
 #include "geograsp/config.hpp"
 
-#include <Eigen/Dense>
-#include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <map>
 #include <sstream>
 
 #include "geograsp/errors.hpp"
-#include "geograsp/json.hpp"
-#include "robot/profiles.hpp"
+#include "pipeline/settings_json.hpp"
 
 namespace geograsp {
-namespace {
 
 using nlohmann::json;
 
-std::string show(const json& v) { return json_excerpt(v, 60); }
-
-std::string last_segment(const std::string& key) {
-  return key.substr(key.rfind('.') + 1);
-}
-
-// Applies one JSON value to one field, with the checks its ParamSpec asks for.
-struct Setter {
-  std::string origin;
-  const std::string& key;
-  const json& value;
-  bool found = false;
-
-  [[noreturn]] void fail(const std::string& problem) const { throw ConfigError(origin + ": " + key + ": " + problem); }
-
-  void check_range(double v, const ParamSpec& spec) const {
-    const bool low = spec.min_exclusive ? !(v > spec.min) : !(v >= spec.min);
-    if (low || !(v <= spec.max)) {
-      std::ostringstream o;
-      o << "must be " << (spec.min_exclusive ? "> " : ">= ") << spec.min;
-      if (std::isfinite(spec.max)) o << " and <= " << spec.max;
-      o << " (got " << show(value) << ")";
-      fail(o.str());
-    }
-  }
-  double number(const json& v) const {
-    if (!v.is_number()) fail("expects a number, got " + show(value));
-    const double d = v.get<double>();
-    if (!std::isfinite(d)) fail("expects a finite number, got " + show(value));
-    return d;
-  }
-
-  void set(double& f, const ParamSpec& spec) {
-    if (value.is_null()) {  // "no limit", for bounds
-      const std::string name = last_segment(key);
-      if (name.rfind("min", 0) == 0)
-        f = -kInf;
-      else if (name.rfind("max", 0) == 0)
-        f = kInf;
-      else
-        fail("expects a number, got null");
-      return;
-    }
-    const double d = number(value);
-    check_range(d, spec);
-    f = d;
-  }
-  void set(std::int64_t& f, const ParamSpec& spec) {
-    const double d = number(value);
-    if (d != std::floor(d)) fail("expects an integer, got " + show(value));
-    check_range(d, spec);
-    f = std::int64_t(d);
-  }
-  void set(bool& f, const ParamSpec&) {
-    if (!value.is_boolean()) fail("expects true or false, got " + show(value));
-    f = value.get<bool>();
-  }
-  void set(std::string& f, const ParamSpec& spec) {
-    if (!value.is_string()) fail("expects a string, got " + show(value));
-    const std::string v = value.get<std::string>();
-    if (!spec.choices.empty() && std::find(spec.choices.begin(), spec.choices.end(), v) == spec.choices.end()) {
-      std::string list;
-      for (const auto& c : spec.choices) list += (list.empty() ? "" : ", ") + c;
-      fail("must be one of " + list + " (got \"" + v + "\")");
-    }
-    f = v;
-  }
-  template <std::size_t N>
-  void set(std::array<double, N>& f, const ParamSpec&) {
-    if (!value.is_array() || value.size() != N)
-      fail("expects an array of " + std::to_string(N) + " numbers, got " + show(value));
-    for (std::size_t i = 0; i < N; ++i) f[i] = number(value[i]);
-  }
-  void set(Mat4& f, const ParamSpec&) {
-    std::vector<double> flat;
-    if (value.is_array() && value.size() == 4 && value[0].is_array()) {
-      for (const json& row : value) {
-        if (!row.is_array() || row.size() != 4) fail("expects 4 rows of 4 numbers");
-        for (const json& x : row) flat.push_back(number(x));
-      }
-    } else if (value.is_array() && value.size() == 16) {
-      for (const json& x : value) flat.push_back(number(x));
-    } else {
-      fail("expects a 4x4 matrix (16 numbers, row-major, or 4 rows of 4), got " + show(value));
-    }
-    std::copy(flat.begin(), flat.end(), f.begin());
-  }
-
-  template <class T>
-  void operator()(const char* k, T& field, const ParamSpec& spec) {
-    if (key != k) return;
-    found = true;
-    set(field, spec);
-  }
-};
-
-struct Dumper {
-  json& out;
-  template <class T>
-  static json value_of(const T& v) {
-    return json(v);
-  }
-  static json value_of(const double& v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-  static json value_of(const Mat4& m) {  // 4 rows of 4
-    json rows = json::array();
-    for (std::size_t r = 0; r < 4; ++r) rows.push_back({m[4 * r], m[4 * r + 1], m[4 * r + 2], m[4 * r + 3]});
-    return rows;
-  }
-  template <class T>
-  void operator()(const char* key, const T& field, const ParamSpec&) {
-    const std::string k = key;
-    out[k.substr(0, k.find('.'))][k.substr(k.find('.') + 1)] = value_of(field);
-  }
-};
-
-std::vector<std::string> all_keys() {
-  std::vector<std::string> keys;
-  Settings s;
-  for_each_param(s, [&](const char* k, const auto&, const ParamSpec&) { keys.push_back(k); });
-  return keys;
-}
-
-void apply_config_object(Settings& s, const json& doc, const std::string& origin);
-
-void apply_value(Settings& s, const std::string& key, const json& value, const std::string& origin) {
-  // A preset first applies the values it stands for.
-  if ((key == "hand.profile" || key == "arm.model") && value.is_string()) {
-    try {
-      const std::string name = value.get<std::string>();
-      apply_config_object(s, key == "hand.profile" ? hand_profile(name) : arm_model(name), origin + ": " + key);
-    } catch (const ConfigError& e) {
-      throw ConfigError(origin + ": " + key + ": " + e.what());
-    }
-  }
-  Setter setter{origin, key, value};
-  for_each_param(s, setter);
-  if (setter.found) return;
-  // Unknown: name the section's keys to help with typos.
-  const std::string section = key.substr(0, key.find('.'));
-  std::string known;
-  for (const std::string& k : all_keys())
-    if (k.compare(0, section.size() + 1, section + ".") == 0) known += (known.empty() ? "" : ", ") + k;
-  throw ConfigError(origin + ": unknown key '" + key + "'" + (known.empty() ? "" : " (known: " + known + ")"));
-}
-
-// Presets (hand.profile, arm.model) first, so that the document's other values
-// apply on top of them whatever their order.
-void apply_config_object(Settings& s, const json& doc, const std::string& origin) {
-  if (!doc.is_object()) throw ConfigError(origin + ": a configuration must be a JSON object");
-  std::vector<std::pair<std::string, const json*>> values;
-  for (auto it = doc.begin(); it != doc.end(); ++it) {
-    if (it.key() == "description" && it.value().is_string()) continue;  // free text for the reader
-    if (!it.value().is_object()) {
-      values.emplace_back(it.key(), &it.value());  // "section.key": value
-      continue;
-    }
-    for (auto jt = it.value().begin(); jt != it.value().end(); ++jt)
-      values.emplace_back(it.key() + "." + jt.key(), &jt.value());
-  }
-  std::stable_partition(values.begin(), values.end(),
-                        [](const auto& v) { return v.first == "hand.profile" || v.first == "arm.model"; });
-  for (const auto& [key, value] : values) apply_value(s, key, *value, origin);
-}
-
-}  // namespace
-
 void apply_config(Settings& s, const json& doc, const std::string& origin) {
-  apply_config_object(s, doc, origin);
+  detail::apply_settings_object(s, doc, origin);
   validate(s);
 }
 
@@ -203,15 +32,11 @@ void apply_override(Settings& s, const std::string& assignment, const std::strin
   const std::string text = assignment.substr(eq + 1);
   json value = json::parse(text, nullptr, false);
   if (value.is_discarded()) value = text;  // a bare word: a string
-  apply_value(s, key, value, origin);
+  detail::apply_settings_value(s, key, value, origin);
   validate(s);
 }
 
-json to_json(const Settings& s) {
-  json out = json::object();
-  for_each_param(s, Dumper{out});
-  return out;
-}
+json to_json(const Settings& s) { return detail::settings_to_json(s); }
 
 std::vector<ParamRow> describe_params() {
   std::vector<ParamRow> rows;
@@ -223,7 +48,7 @@ std::vector<ParamRow> describe_params() {
     } else if (std::isfinite(spec.min) || std::isfinite(spec.max)) {
       range << (spec.min_exclusive ? "(" : "[") << spec.min << ", " << spec.max << "]";
     }
-    rows.push_back({key, spec.unit, Dumper::value_of(field).dump(), spec.doc, range.str()});
+    rows.push_back({key, spec.unit, detail::setting_json(field).dump(), spec.doc, range.str()});
   });
   return rows;
 }

@@ -17,6 +17,7 @@
 #include "core/table.hpp"
 #include "kernels/parallel.hpp"
 #include "pipeline/grasp_object.hpp"
+#include "pipeline/settings_json.hpp"
 #include "robot/arm.hpp"
 #include "robot/hand_pose.hpp"
 
@@ -236,7 +237,10 @@ ObjectResult grasp_object(const std::vector<Vec3>& raw, const Vec3& table_normal
                     "; the grasp is the initial points p1, p2");
 }
 
-SceneResult compute_grasps(const Cloud& cloud, const CameraFrame& frame, const Settings& s) {
+SceneResult compute_grasps(const Cloud& cloud, const CameraFrame& frame, const Settings& requested) {
+  // A hand profile assigned by name in C++ brings its values, as --set does.
+  const std::optional<Settings> with_profile = detail::with_named_hand_profile(requested);
+  const Settings& s = with_profile ? *with_profile : requested;
   validate(s);  // settings edited in C++ are checked like a file's
   const auto t_total = Clock::now();
   SceneResult out;

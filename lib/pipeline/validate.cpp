@@ -1,10 +1,9 @@
 // The rules that involve several values (min <= max, rigid frames, a hand
-// profile named but not applied), checked by compute_grasps() on every call:
+// profile's name), checked by compute_grasps() on every call:
 // settings edited in C++ are checked like a file's.
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-#include <nlohmann/json.hpp>
 #include <string>
 
 #include "geograsp/errors.hpp"
@@ -12,8 +11,6 @@
 #include "robot/profiles.hpp"
 
 namespace geograsp {
-
-using nlohmann::json;
 
 void validate(const Settings& s) {
   auto fail = [](const std::string& m) { throw ConfigError("config: " + m); };
@@ -36,21 +33,10 @@ void validate(const Settings& s) {
   rigid(T, "input.T_zup_camera");
   rigid(s.hand.T_flange_palm, "hand.T_flange_palm");
   rigid(s.arm.T_base_camera, "arm.T_base_camera");
-  // A profile named in C++ (settings.hand.profile = "franka-hand") is only a name: the values it stands
-  // for arrive through apply_override / apply_config. Caught when the hand's kind or side tells it (a
-  // profile file applied with -c keeps the default name, and is not this case).
-  {
+  if (s.hand.profile != s.hand.applied_profile) {
     const auto names = hand_profile_names();
-    if (s.hand.profile != HandSettings{}.profile &&
-        std::find(names.begin(), names.end(), s.hand.profile) != names.end()) {
-      const json hand = hand_profile(s.hand.profile).value("hand", json::object());
-      const std::string kind = hand.value("kind", s.hand.kind);
-      const bool left = hand.value("left", s.hand.left);
-      if (kind != s.hand.kind || left != s.hand.left)
-        fail("hand.profile is " + s.hand.profile + " but hand.kind is " + s.hand.kind + " and hand.left " +
-             (s.hand.left ? "true" : "false") + ": the profile's values were not applied; select it with "
-             "apply_override(settings, \"hand.profile=" + s.hand.profile + "\") or --hand " + s.hand.profile);
-    }
+    if (std::find(names.begin(), names.end(), s.hand.profile) == names.end())
+      fail("hand.profile " + s.hand.profile + " is not a hand profile");
   }
   if (s.hand.kind == "parallel" && s.hand.fingers != 2) fail("hand.fingers must be 2 for a parallel gripper");
   if (s.hand.kind == "allegro" && s.hand.fingers == 2) fail("hand.fingers must be 3 or 4 for an allegro hand");

@@ -6,6 +6,10 @@
 #include "robot/hand_pose.hpp"
 #include "geograsp/json.hpp"
 #include "robot/profiles.hpp"
+#include "pipeline/settings_json.hpp"
+#include "geograsp/io.hpp"
+#include "geograsp/frames.hpp"
+#include "geograsp/pipeline.hpp"
 #include "geograsp/errors.hpp"
 #include "helpers.hpp"
 
@@ -130,13 +134,45 @@ TEST_CASE("hand profiles: the shipped files are the built-in presets", "[hand][c
   CHECK(s.hand.tool_offset_m == 0.1034);
   CHECK_THROWS_WITH(apply_override(s, "hand.profile=shadow-hand"), Catch::Contains("allegro-left"));
   CHECK_THROWS_WITH(apply_override(s, "hand.fingers=3"), Catch::Contains("parallel"));
-  // Naming a profile in C++ does not apply it: compute_grasps says so instead of using the Allegro's geometry.
+  // Naming a profile in C++ applies it when computing, as --set does.
   Settings named;
   named.hand.profile = "franka-hand";
-  CHECK_THROWS_WITH(validate(named), Catch::Contains("apply_override(settings, \"hand.profile=franka-hand\")"));
-  CHECK_THROWS_AS(compute_grasps(Cloud{}, CameraFrame{}, named), ConfigError);
-  named.hand.profile = "allegro-right";
-  CHECK_THROWS_WITH(validate(named), Catch::Contains("were not applied"));
+  CHECK_NOTHROW(validate(named));
+  const std::optional<Settings> applied = detail::with_named_hand_profile(named);
+  REQUIRE(applied);
+  CHECK(to_json(*applied) == to_json(with_profile("franka-hand")));
+  CHECK_FALSE(detail::with_named_hand_profile(*applied));  // once is enough
+  {
+    const LoadedCloud loaded = read_cloud(test::source_path("data/samples/objects/juice_standing.pcd"));
+    const CameraFrame frame = camera_frame(loaded, named.input);
+    const SceneResult by_name = compute_grasps(loaded.cloud, frame, named);
+    const SceneResult by_set = compute_grasps(loaded.cloud, frame, with_profile("franka-hand"));
+    REQUIRE(by_name.objects.size() == 1);
+    REQUIRE(by_name.objects[0].grasps.size() == 1);
+    REQUIRE(by_set.objects[0].grasps.size() == 1);
+    const Grasp &a = by_name.objects[0].grasps[0], &b = by_set.objects[0].grasps[0];
+    REQUIRE(a.hand);
+    REQUIRE(b.hand);
+    CHECK(a.hand->T_camera_palm.isApprox(b.hand->T_camera_palm, 1e-12));
+    // Not the Allegro's palm: the gripper's pads sit 0.1034 m ahead of its palm.
+    const SceneResult allegro = compute_grasps(loaded.cloud, frame, Settings{});
+    REQUIRE(allegro.objects[0].grasps[0].hand);
+    CHECK_FALSE(a.hand->T_camera_palm.isApprox(allegro.objects[0].grasps[0].hand->T_camera_palm, 1e-3));
+  }
+  // A profile value changed by hand as well: which was meant is unknown, so compute_grasps says so.
+  named.hand.tip_radius_m = 0.02;
+  CHECK_THROWS_WITH(compute_grasps(Cloud{}, CameraFrame{}, named),
+                    Catch::Contains("hand.tip_radius_m") && Catch::Contains("select the profile first"));
+  // A profile file applied, then its name given: nothing more to apply.
+  Settings by_file;
+  apply_config_file(by_file, test::source_path("config/hands/robotiq-2f-85.json"));
+  by_file.hand.profile = "robotiq-2f-85";
+  CHECK_FALSE(detail::with_named_hand_profile(by_file));
+  // An unknown name.
+  Settings unknown;
+  unknown.hand.profile = "shadow-hand";
+  CHECK_THROWS_AS(validate(unknown), ConfigError);
+  CHECK_THROWS_AS(compute_grasps(Cloud{}, CameraFrame{}, unknown), ConfigError);
   CHECK_NOTHROW(validate(with_profile("allegro-right")));
   CHECK_NOTHROW(validate(with_profile("franka-hand")));
 }

@@ -99,7 +99,13 @@ struct GraspSettings {
 /// the values below and grasp.max_amplitude_m, grasp.fingertip_width_m.
 struct HandSettings {
   bool enabled = true;
+  /// Assigning a profile's name in C++ is enough: compute_grasps() applies its
+  /// values (as --set hand.profile=... does) when they were not applied yet.
   std::string profile = "allegro-left";
+  /// The profile whose values these are (kept by apply_config / apply_override;
+  /// not a configuration key). compute_grasps() applies `profile` when the two
+  /// differ, provided no value of the profile was changed by hand since.
+  std::string applied_profile = "allegro-left";
   std::string kind = "allegro";  ///< allegro (spherical tips, width-dependent back-off) or parallel (two pads)
   std::int64_t fingers = 3;      ///< allegro: 3 (the paper) or 4; parallel: 2
   bool left = true;              ///< left hand: mirrors the hand's y offsets
@@ -456,7 +462,7 @@ void for_each_param(S& s, F&& f) {
 }
 
 /// Checks the rules that involve several values (min <= max, rigid frames, a
-/// hand profile named in C++ without its values); throws ConfigError. Every
+/// hand profile's name); throws ConfigError. Every
 /// compute_grasps() call runs it. Single values are checked where they are set
 /// (apply_config, apply_override).
 void validate(const Settings& settings);
