@@ -1,11 +1,16 @@
 #include "geograsp/frames.hpp"
 
+#include <algorithm>
 #include <sstream>
 
 namespace geograsp {
 
-std::vector<Vec3> points_in_camera(const std::vector<Vec3>& points, const CameraFrame& frame) {
-  std::vector<Vec3> out(points);
+std::vector<Vec3> points_in_camera(const PointsView& points, const CameraFrame& frame) {
+  std::vector<Vec3> out(points.size());
+  if (points.stride == 3 && points.size() > 0)
+    std::copy(points.xyz, points.xyz + 3 * points.size(), out.front().data());
+  else
+    for (std::size_t i = 0; i < points.size(); ++i) out[i] = points[i];
   if (!frame.T_camera_cloud.isApprox(Eigen::Isometry3d::Identity())) {
     const Eigen::Isometry3f T = frame.T_camera_cloud.cast<float>();
     for (Vec3& p : out) p = T * p;
@@ -32,6 +37,12 @@ Mat4 to_mat4(const Eigen::Isometry3d& T) {
 }
 
 CameraFrame camera_frame(const LoadedCloud& loaded, const InputSettings& s) {
+  return camera_frame(PointsView::of(loaded.cloud.points),
+                      loaded.has_viewpoint ? std::optional<Eigen::Isometry3d>(loaded.T_cloud_sensor) : std::nullopt, s);
+}
+
+CameraFrame camera_frame(const PointsView& points, const std::optional<Eigen::Isometry3d>& T_cloud_sensor,
+                         const InputSettings& s) {
   CameraFrame f;
   if (s.frame == "zup") {
     const Eigen::Isometry3d T_zup_camera = to_isometry(s.T_zup_camera);
@@ -41,15 +52,15 @@ CameraFrame camera_frame(const LoadedCloud& loaded, const InputSettings& s) {
     return f;
   }
   f.source = "camera";
-  if (!loaded.has_viewpoint || loaded.T_cloud_sensor.isApprox(Eigen::Isometry3d::Identity()) || s.viewpoint == "ignore")
-    return f;
-  const Eigen::Isometry3d T_sensor_cloud = loaded.T_cloud_sensor.inverse();
+  if (!T_cloud_sensor || T_cloud_sensor->isApprox(Eigen::Isometry3d::Identity()) || s.viewpoint == "ignore") return f;
+  const Eigen::Isometry3d T_sensor_cloud = T_cloud_sensor->inverse();
   if (s.viewpoint == "auto") {
     // A VIEWPOINT that puts most of the cloud behind the sensor, while the raw
     // coordinates lie in front of it, is a viewer convention, not a pose
     // (PCL's own test clouds carry such a quaternion 0 1 0 0).
     std::size_t finite = 0, in_front_raw = 0, in_front_sensor = 0;
-    for (const Vec3& p : loaded.cloud.points) {
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const Vec3 p = points[i];
       if (!is_finite(p)) continue;
       ++finite;
       in_front_raw += p.z() > 0;
@@ -57,7 +68,7 @@ CameraFrame camera_frame(const LoadedCloud& loaded, const InputSettings& s) {
     }
     if (2 * in_front_sensor < finite && 2 * in_front_raw >= finite) {
       std::ostringstream w;
-      const Eigen::Quaterniond q(loaded.T_cloud_sensor.linear());
+      const Eigen::Quaterniond q(T_cloud_sensor->linear());
       w << "VIEWPOINT orientation (" << q.w() << " " << q.x() << " " << q.y() << " " << q.z()
         << ") would put the cloud behind the sensor; ignored (input.viewpoint=honour forces it)";
       f.warning = w.str();

@@ -237,7 +237,11 @@ ObjectResult grasp_object(const std::vector<Vec3>& raw, const Vec3& table_normal
                     "; the grasp is the initial points p1, p2");
 }
 
-SceneResult compute_grasps(const Cloud& cloud, const CameraFrame& frame, const Settings& requested) {
+SceneResult compute_grasps(const Cloud& cloud, const CameraFrame& frame, const Settings& settings) {
+  return compute_grasps(PointsView::of(cloud.points), frame, settings);
+}
+
+SceneResult compute_grasps(const PointsView& cloud, const CameraFrame& frame, const Settings& requested) {
   // A hand profile assigned by name in C++ brings its values, as --set does.
   const std::optional<Settings> with_profile = detail::with_named_hand_profile(requested);
   const Settings& s = with_profile ? *with_profile : requested;
@@ -251,7 +255,7 @@ SceneResult compute_grasps(const Cloud& cloud, const CameraFrame& frame, const S
 
   // Into the camera frame.
   auto t = Clock::now();
-  out.points_camera = points_in_camera(cloud.points, frame);
+  out.points_camera = points_in_camera(cloud, frame);
   const std::vector<Vec3>& pts = out.points_camera;
   for (const Vec3& p : pts) out.finite_points += is_finite(p);
   out.times.frame_ms = ms_since(t);

@@ -10,6 +10,7 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -69,7 +70,7 @@ py::tuple compute(const Points& points, std::uint32_t width, std::uint32_t heigh
   const geograsp::Settings settings = shared;  // another Python thread may change the object meanwhile
   if (points.ndim() != 2 || points.shape(1) != 3) throw geograsp::InputError(name, "points must be N x 3");
   if (points.shape(0) == 0) throw geograsp::InputError(name, "no points");
-  geograsp::LoadedCloud in;
+  geograsp::LoadedCloud in;  // what the JSON document says of the input; the points stay in the array
   in.path = name;
   in.format = format;
   in.fields = fields;
@@ -78,8 +79,10 @@ py::tuple compute(const Points& points, std::uint32_t width, std::uint32_t heigh
   if (double(n) > settings.input.max_points)
     throw geograsp::InputError(name, std::to_string(n) + " points, more than input.max_points (" +
                                          std::to_string(std::int64_t(settings.input.max_points)) + ")");
-  c.points.resize(n);
-  if (n) std::memcpy(static_cast<void*>(c.points.data()), points.data(), n * sizeof(geograsp::Vec3));
+  // The caller's float32 C-contiguous array, read in place (no copy): the
+  // library copies it once, into the camera frame. compute_grasps (Python)
+  // keeps the array alive for the call.
+  const geograsp::PointsView view{points.data(), n, 3};
   if (height > 1) {
     if (std::size_t(width) * height != n)
       throw geograsp::InputError(name, "organized as " + std::to_string(height) + " x " + std::to_string(width) +
@@ -88,15 +91,17 @@ py::tuple compute(const Points& points, std::uint32_t width, std::uint32_t heigh
   } else {
     c.width = std::uint32_t(n), c.height = 1;
   }
+  std::optional<Eigen::Isometry3d> T_cloud_sensor;
   if (!viewpoint.is_none()) {
     in.T_cloud_sensor = to_isometry(viewpoint.cast<Matrix>(), "viewpoint");
     in.has_viewpoint = true;
+    T_cloud_sensor = in.T_cloud_sensor;
   }
   geograsp::SceneResult result;
   std::string text;
   {
-    py::gil_scoped_release release;  // the points are ours now; other Python threads run meanwhile
-    result = geograsp::compute_grasps(c, geograsp::camera_frame(in, settings.input), settings);
+    py::gil_scoped_release release;  // other Python threads run meanwhile
+    result = geograsp::compute_grasps(view, geograsp::camera_frame(view, T_cloud_sensor, settings.input), settings);
     if (result.finite_points == 0)
       throw geograsp::InputError(name, "no finite point (every point has a NaN or an infinite coordinate)");
     text = geograsp::json_text(geograsp::scene_json(in, result, settings));

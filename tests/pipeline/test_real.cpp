@@ -1,5 +1,6 @@
 // The method on real sensor clouds (data/samples/real, see its README).
 #include <catch2/catch.hpp>
+#include <cstring>
 #include <map>
 #include <set>
 
@@ -296,5 +297,31 @@ TEST_CASE("degenerate geometry: a status and a message, never NaN", "[real][bad-
         run(synth::render(narrow, {test::resting(ShapeKind::cylinder, {0.07, 0.07, 0.12}, 0, 0)}, &table), s);
     REQUIRE(r.objects.size() == 1);
     CHECK(r.objects[0].grasps.size() >= 1);
+  }
+}
+
+TEST_CASE("points held elsewhere (PointsView, packed or padded) give the cloud's result", "[real]") {
+  const LoadedCloud in = read_cloud(test::sample("osd_learn33.pcd"));
+  const Settings s;
+  const SceneResult from_cloud = compute_grasps(in.cloud, camera_frame(in, s.input), s);
+  // Padded as PCL's PointXYZ: four floats per point, the fourth not a coordinate.
+  std::vector<float> padded(4 * in.cloud.size(), 7.0f);
+  for (std::size_t i = 0; i < in.cloud.size(); ++i)
+    for (int k = 0; k < 3; ++k) padded[4 * i + std::size_t(k)] = in.cloud.points[i][k];
+  const PointsView views[] = {PointsView::of(in.cloud.points), PointsView{padded.data(), in.cloud.size(), 4}};
+  for (const PointsView& view : views) {
+    INFO("stride " << view.stride);
+    const SceneResult r = compute_grasps(view, camera_frame(view, std::nullopt, s.input), s);
+    // Bit for bit (NaN pixels included, which == would call different).
+    REQUIRE(r.points_camera.size() == from_cloud.points_camera.size());
+    CHECK(std::memcmp(r.points_camera.data(), from_cloud.points_camera.data(), r.points_camera.size() * sizeof(Vec3)) == 0);
+    CHECK(r.labels == from_cloud.labels);
+    REQUIRE(r.objects.size() == from_cloud.objects.size());
+    for (std::size_t k = 0; k < r.objects.size(); ++k) {
+      CHECK(r.objects[k].status == from_cloud.objects[k].status);
+      REQUIRE(r.objects[k].grasps.size() == from_cloud.objects[k].grasps.size());
+      for (std::size_t g = 0; g < r.objects[k].grasps.size(); ++g)
+        CHECK(r.objects[k].grasps[g].contacts == from_cloud.objects[k].grasps[g].contacts);
+    }
   }
 }

@@ -28,6 +28,24 @@ struct Cloud {
   bool organized() const { return height > 1; }
 };
 
+/// Points held elsewhere (a numpy array, a PCL cloud), not owned: `count`
+/// points, the first at `xyz`, each three floats (x, y, z), the next `stride`
+/// floats further on (3 for packed points, 4 for PCL's padded ones).
+struct PointsView {
+  const float* xyz = nullptr;
+  std::size_t count = 0;
+  std::size_t stride = 3;
+
+  std::size_t size() const { return count; }
+  Vec3 operator[](std::size_t i) const {
+    const float* p = xyz + i * stride;
+    return Vec3(p[0], p[1], p[2]);
+  }
+  static PointsView of(const std::vector<Vec3>& points) {
+    return {points.empty() ? nullptr : points.front().data(), points.size(), 3};
+  }
+};
+
 /// A cloud as read from a file, with what the file said about itself.
 struct LoadedCloud {
   Cloud cloud;

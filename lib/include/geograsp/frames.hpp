@@ -21,9 +21,12 @@ struct CameraFrame {
 
 /// Decides the frame from the settings and, for PCD files, the VIEWPOINT.
 CameraFrame camera_frame(const LoadedCloud& loaded, const InputSettings& settings);
+/// The same for points held elsewhere, with the sensor pose when there is one.
+CameraFrame camera_frame(const PointsView& points, const std::optional<Eigen::Isometry3d>& T_cloud_sensor,
+                         const InputSettings& settings);
 
 /// The points in the camera frame: T_camera_cloud applied (a plain copy when it is the identity).
-std::vector<Vec3> points_in_camera(const std::vector<Vec3>& points, const CameraFrame& frame);
+std::vector<Vec3> points_in_camera(const PointsView& points, const CameraFrame& frame);
 
 /// Row-major 4x4 <-> isometry.
 Eigen::Isometry3d to_isometry(const Mat4& m);

@@ -84,5 +84,8 @@ struct SceneResult {
 
 /// The whole method on one cloud (in its own frame; `frame` maps it to the camera).
 SceneResult compute_grasps(const Cloud& cloud, const CameraFrame& frame, const Settings& settings);
+/// The same on points held elsewhere (a numpy array's buffer): read once,
+/// into the result's camera-frame copy; they must not change meanwhile.
+SceneResult compute_grasps(const PointsView& points, const CameraFrame& frame, const Settings& settings);
 
 }  // namespace geograsp
