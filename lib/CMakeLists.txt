@@ -28,6 +28,7 @@ add_library(geograsp_core
   core/crop.cpp
   core/table.cpp
   core/clusters.cpp
+  core/convex_split.cpp
   core/outliers.cpp
   core/geometry.cpp
   core/object_axis.cpp

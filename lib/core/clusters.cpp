@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "kernels/disjoint_sets.hpp"
 #include "kernels/parallel.hpp"
 #include "kernels/spatial_grid.hpp"
 
@@ -11,22 +12,7 @@ namespace geograsp {
 namespace {
 
 constexpr std::size_t kCellsPerThread = 500;  // fewer: a thread costs more than it saves
-
-struct DisjointSets {
-  std::vector<std::uint32_t> parent;
-  explicit DisjointSets(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
-  std::uint32_t find(std::uint32_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  bool unite(std::uint32_t a, std::uint32_t b) {
-    a = find(a), b = find(b);
-    if (a == b) return false;
-    if (a > b) std::swap(a, b);
-    parent[b] = a;
-    return true;
-  }
-};
+using detail::DisjointSets;
 
 }  // namespace
 

@@ -7,6 +7,7 @@
 
 #include "core/centre_line.hpp"
 #include "core/clusters.hpp"
+#include "core/convex_split.hpp"
 #include "core/completion.hpp"
 #include "core/crop.hpp"
 #include "core/grasping_areas.hpp"
@@ -238,7 +239,7 @@ ObjectResult grasp_object(const std::vector<Vec3>& raw, const Vec3& table_normal
 }
 
 SceneResult compute_grasps(const Cloud& cloud, const CameraFrame& frame, const Settings& settings) {
-  return compute_grasps(PointsView::of(cloud.points), frame, settings);
+  return compute_grasps(view_of(cloud), frame, settings);
 }
 
 SceneResult compute_grasps(const PointsView& cloud, const CameraFrame& frame, const Settings& requested) {
@@ -296,8 +297,11 @@ SceneResult compute_grasps(const PointsView& cloud, const CameraFrame& frame, co
   // 3. Objects: Euclidean clusters above the table, or the whole cloud.
   t = Clock::now();
   std::vector<std::vector<std::uint32_t>> clusters;
-  if (out.table_source == "ransac")
+  if (out.table_source == "ransac") {
     clusters = euclidean_clusters(pts, above, s.cluster, int(s.compute.threads));
+    if (s.cluster.method == "convex" && cloud.height > 1 && std::size_t(cloud.width) * cloud.height == pts.size())
+      clusters = split_concave(pts, cloud.width, cloud.height, clusters, s.cluster);
+  }
   else if (!cropped.empty())
     clusters.push_back(cropped);
   out.times.clusters_ms = ms_since(t);

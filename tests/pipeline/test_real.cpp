@@ -80,6 +80,24 @@ TEST_CASE("the OSD scenes are segmented like their ground truth", "[real]") {
   CHECK(sum / 4 >= 0.8);
 }
 
+TEST_CASE("the OSD scenes with cluster.method = convex: the stacked and touching objects come apart", "[real]") {
+  // osd_learn20: two stacked boxes, one Euclidean cluster; osd_learn33: two of its eight objects touch.
+  for (const char* f : {"osd_learn20.pcd", "osd_learn33.pcd"}) {
+    INFO(f);
+    const test::Run euclid = test::run_file(test::sample(f), {"grasp.method=paper"});
+    const test::Run convex = test::run_file(test::sample(f), {"grasp.method=paper", "cluster.method=convex"});
+    CHECK(segmentation_recall(euclid) < 1.0);
+    CHECK(segmentation_recall(convex) == 1.0);
+    CHECK(convex.result.objects.size() > euclid.result.objects.size());
+  }
+  // And no scene does worse.
+  for (const char* f : {"osd_learn0.pcd", "osd_learn28.pcd", "osd_learn40.pcd"}) {
+    INFO(f);
+    CHECK(segmentation_recall(test::run_file(test::sample(f), {"grasp.method=paper", "cluster.method=convex"})) >=
+          segmentation_recall(test::run_file(test::sample(f), {"grasp.method=paper"})));
+  }
+}
+
 TEST_CASE("osd scenes, completed (the default): a grasp across each object, or too wide for the hand", "[real]") {
   for (const char* f : {"osd_learn0.pcd", "osd_learn28.pcd", "osd_learn33.pcd", "osd_learn40.pcd"}) {
     INFO(f);
@@ -308,7 +326,8 @@ TEST_CASE("points held elsewhere (PointsView, packed or padded) give the cloud's
   std::vector<float> padded(4 * in.cloud.size(), 7.0f);
   for (std::size_t i = 0; i < in.cloud.size(); ++i)
     for (int k = 0; k < 3; ++k) padded[4 * i + std::size_t(k)] = in.cloud.points[i][k];
-  const PointsView views[] = {PointsView::of(in.cloud.points), PointsView{padded.data(), in.cloud.size(), 4}};
+  const PointsView views[] = {view_of(in.cloud),
+                              PointsView{padded.data(), in.cloud.size(), 4, in.cloud.width, in.cloud.height}};
   for (const PointsView& view : views) {
     INFO("stride " << view.stride);
     const SceneResult r = compute_grasps(view, camera_frame(view, std::nullopt, s.input), s);

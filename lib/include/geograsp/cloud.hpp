@@ -35,6 +35,8 @@ struct PointsView {
   const float* xyz = nullptr;
   std::size_t count = 0;
   std::size_t stride = 3;
+  std::uint32_t width = 0;   ///< image grid, as Cloud's: organized when height > 1
+  std::uint32_t height = 1;
 
   std::size_t size() const { return count; }
   Vec3 operator[](std::size_t i) const {
@@ -42,9 +44,16 @@ struct PointsView {
     return Vec3(p[0], p[1], p[2]);
   }
   static PointsView of(const std::vector<Vec3>& points) {
-    return {points.empty() ? nullptr : points.front().data(), points.size(), 3};
+    return {points.empty() ? nullptr : points.front().data(), points.size(), 3, std::uint32_t(points.size()), 1};
   }
 };
+
+/// A cloud's points, with its image grid.
+inline PointsView view_of(const Cloud& cloud) {
+  PointsView v = PointsView::of(cloud.points);
+  v.width = cloud.width, v.height = cloud.height;
+  return v;
+}
 
 /// A cloud as read from a file, with what the file said about itself.
 struct LoadedCloud {

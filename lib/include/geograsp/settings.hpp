@@ -49,9 +49,13 @@ struct TableSettings {
 
 /// Stage 3: Euclidean cluster extraction.
 struct ClusterSettings {
+  std::string method = "euclidean";  ///< euclidean (the paper's) or convex (split along concave boundaries)
   double tolerance_m = 0.01;
   std::int64_t min_points = 200;
   std::int64_t max_points = 1'000'000;
+  double concavity_rad = 0.5;         ///< convex: normals turning towards each other by more: a boundary
+  std::int64_t normal_step_px = 2;    ///< convex: pixels between the compared normals and the pixel judged
+  std::int64_t normal_window_px = 5;  ///< convex: pixel normals averaged over this square window
 };
 
 /// Stages 4-9: one object.
@@ -261,6 +265,19 @@ void for_each_param(S& s, F&& f) {
     ParamSpec{"m", "Euclidean clustering: points closer than this join one object.", 0, 1, true});
   f("cluster.min_points", s.cluster.min_points, ParamSpec{"points", "Smaller clusters are not objects.", 1, 1e9});
   f("cluster.max_points", s.cluster.max_points, ParamSpec{"points", "Larger clusters are not objects.", 1, 1e9});
+  f("cluster.method", s.cluster.method,
+    ParamSpec{"", "euclidean: the paper's Euclidean clusters; convex: each Euclidean cluster of an organized "
+                  "cloud split where its surface folds inwards (touching objects meet in a valley; "
+                  "core/convex_split.hpp); unorganized clouds keep their Euclidean clusters.",
+              -kInf, kInf, false, {"euclidean", "convex"}});
+  f("cluster.concavity_rad", s.cluster.concavity_rad,
+    ParamSpec{"rad", "convex: a pixel is on a boundary when the normals cluster.normal_step_px before and after it "
+                     "turn towards each other by more than this.",
+              0, 3.1416, true});
+  f("cluster.normal_step_px", s.cluster.normal_step_px,
+    ParamSpec{"px", "convex: distance, in pixels, from a pixel to the two normals compared.", 1, 50});
+  f("cluster.normal_window_px", s.cluster.normal_window_px,
+    ParamSpec{"px", "convex: pixel normals are averaged over this square window (1: none).", 1, 31});
   f("grasp.outlier_neighbours", s.grasp.outlier_neighbours,
     ParamSpec{"points", "Statistical outlier removal: neighbours in each point's mean distance; 0 disables it.", 0,
               1000});

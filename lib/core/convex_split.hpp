@@ -1,0 +1,30 @@
+// Stage 3, cluster.method = convex: Euclidean clusters, each split where its
+// surface folds inwards (after Stein et al., "Object partitioning using local
+// convexity", CVPR 2014, whose LCCP judges the edges between supervoxels; here
+// the image grid of an organized cloud gives the neighbours). Two objects that
+// touch meet in a valley: the surface normals on either side turn towards each
+// other. A pixel is on such a boundary when the normals `normal_step_px` pixels
+// before and after it, along a row or a column, differ by more than
+// `concavity_rad` and turn towards each other; boundary pixels split the
+// cluster's pixels into regions (4-connected, depth-continuous), and join the
+// region next to them afterwards. Regions below min_points join the neighbour
+// they touch most. Unorganized clouds keep their Euclidean clusters.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "geograsp/cloud.hpp"
+#include "geograsp/settings.hpp"
+
+namespace geograsp {
+
+/// The clusters, each split along its concave boundaries (organized clouds:
+/// width x height == points.size()); largest first, ties by first index, each
+/// ascending, sizes within min_points..max_points as euclidean_clusters'.
+std::vector<std::vector<std::uint32_t>> split_concave(const std::vector<Vec3>& points, std::uint32_t width,
+                                                      std::uint32_t height,
+                                                      const std::vector<std::vector<std::uint32_t>>& clusters,
+                                                      const ClusterSettings& settings);
+
+}  // namespace geograsp

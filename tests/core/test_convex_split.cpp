@@ -1,0 +1,108 @@
+// cluster.method = convex (core/convex_split.hpp) on rendered tabletop scenes
+// with per-point truth: touching objects come apart, single objects stay whole.
+#include <catch2/catch.hpp>
+#include <map>
+
+#include "geograsp/config.hpp"
+#include "geograsp/pipeline.hpp"
+#include "helpers.hpp"
+
+using namespace geograsp;
+
+namespace {
+
+synth::Shape box_at(const Eigen::Vector3d& size, const Eigen::Vector3d& centre_on_table, double yaw = 0) {
+  synth::Shape s = test::resting(synth::ShapeKind::box, size, 0, yaw);
+  s.T_world_shape.translation() += Eigen::Vector3d(centre_on_table.x(), centre_on_table.y(), centre_on_table.z());
+  return s;
+}
+
+// Per true shape (label 2 + k), the best IoU of a found object, and how many objects were found.
+struct Found {
+  std::size_t objects = 0;
+  std::map<std::uint32_t, double> best_iou;
+};
+
+Found segment(const std::vector<synth::Shape>& shapes, const std::string& method, double elevation_rad = 0.6) {
+  const synth::Camera cam = test::side_camera(elevation_rad);
+  const synth::Table table;
+  const Cloud cloud = synth::render(cam, shapes, &table);
+  Settings s;
+  s.grasp.method = "paper";
+  apply_override(s, "cluster.method=" + method);
+  const SceneResult r = compute_grasps(cloud, CameraFrame{}, s);
+  Found f;
+  f.objects = r.objects.size();
+  std::map<std::uint32_t, std::size_t> truth_size;
+  for (std::uint32_t l : cloud.labels)
+    if (l >= 2) ++truth_size[l];
+  for (const auto& [label, size] : truth_size) {
+    double best = 0;
+    for (const ObjectResult& o : r.objects) {
+      std::size_t both = 0;
+      for (std::uint32_t i : o.indices) both += cloud.labels[i] == label;
+      best = std::max(best, double(both) / double(size + o.indices.size() - both));
+    }
+    f.best_iou[label] = best;
+  }
+  return f;
+}
+
+}  // namespace
+
+TEST_CASE("convex split: two boxes touching side by side come apart; Euclidean clusters keep them one", "[clusters]") {
+  // A 6 x 6 x 12 cm box and a 6 x 6 x 8 cm one, side by side, touching, the second 2 cm further back,
+  // left of the camera: the first one's right face meets the second one's front in a valley.
+  const std::vector<synth::Shape> shapes = {box_at({0.06, 0.06, 0.12}, {-0.13, 0, 0}),
+                                            box_at({0.06, 0.06, 0.08}, {-0.07, 0.02, 0})};
+  const Found euclid = segment(shapes, "euclidean");
+  CHECK(euclid.objects == 1);
+  const Found convex = segment(shapes, "convex");
+  CHECK(convex.objects == 2);
+  for (const auto& [label, iou] : convex.best_iou) {
+    INFO("shape " << label);
+    CHECK(iou > 0.85);
+  }
+}
+
+TEST_CASE("convex split: a box standing on a larger box, set back, comes apart", "[clusters]") {
+  // The upper box's front is 2 cm behind the lower one's: the lower top face shows between them.
+  const std::vector<synth::Shape> shapes = {box_at({0.12, 0.10, 0.05}, {0, 0, 0}),
+                                            box_at({0.06, 0.05, 0.06}, {0, 0.02, 0.05})};
+  const Found convex = segment(shapes, "convex");
+  CHECK(convex.objects == 2);
+  for (const auto& [label, iou] : convex.best_iou) {
+    INFO("shape " << label);
+    CHECK(iou > 0.8);
+  }
+  CHECK(segment(shapes, "euclidean").objects == 1);
+}
+
+TEST_CASE("convex split: single convex objects stay whole", "[clusters]") {
+  for (const auto& [name, shape] :
+       {std::pair{"box", box_at({0.08, 0.05, 0.12}, {0, 0, 0}, 0.4)},
+        std::pair{"cylinder", test::resting(synth::ShapeKind::cylinder, {0.07, 0.07, 0.12}, 0, 0)},
+        std::pair{"lying cylinder", test::resting(synth::ShapeKind::cylinder, {0.07, 0.07, 0.16}, M_PI / 2, 0.3)},
+        std::pair{"ellipsoid", test::resting(synth::ShapeKind::ellipsoid, {0.08, 0.06, 0.10}, 0, 0)}}) {
+    INFO(name);
+    const Found f = segment({shape}, "convex");
+    CHECK(f.objects == 1);
+    // As whole as the Euclidean cluster (both lose the band the table's threshold takes).
+    CHECK(f.best_iou.begin()->second > segment({shape}, "euclidean").best_iou.begin()->second - 0.005);
+  }
+}
+
+TEST_CASE("convex split: an unorganized cloud keeps its Euclidean clusters", "[clusters]") {
+  const synth::Camera cam = test::side_camera(0.6);
+  const synth::Table table;
+  Cloud cloud = synth::render(
+      cam, {box_at({0.06, 0.06, 0.12}, {-0.13, 0, 0}), box_at({0.06, 0.06, 0.08}, {-0.07, 0.02, 0})}, &table);
+  cloud.width = std::uint32_t(cloud.size()), cloud.height = 1;  // the same points, no image grid
+  Settings s;
+  s.grasp.method = "paper";
+  const SceneResult euclid = compute_grasps(cloud, CameraFrame{}, s);
+  apply_override(s, "cluster.method=convex");
+  const SceneResult convex = compute_grasps(cloud, CameraFrame{}, s);
+  REQUIRE(convex.objects.size() == euclid.objects.size());
+  for (std::size_t k = 0; k < convex.objects.size(); ++k) CHECK(convex.objects[k].indices == euclid.objects[k].indices);
+}
