@@ -73,3 +73,7 @@ add_test(NAME install_package
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_install.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:geograsp-cli>
           ${geograsp_install_python})
 set_tests_properties(install_package PROPERTIES TIMEOUT 900)
+if(GEOGRASP_SANITIZE)
+  # CI runs the sanitizer suite within its time: the shared half of the install test runs in the Release suite.
+  set_tests_properties(install_package PROPERTIES ENVIRONMENT GEOGRASP_INSTALL_SHARED=0)
+endif()

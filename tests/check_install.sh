@@ -109,4 +109,10 @@ PY
 }
 
 check static "$python"
-check shared
+# GEOGRASP_INSTALL_SHARED=0 (the sanitizer suite of ./scripts/test.sh, for CI's time) skips the shared
+# build; the Release suite (GEOGRASP_TEST_RELEASE=1 ./scripts/test.sh, or ctest in build/) runs it.
+if [ "${GEOGRASP_INSTALL_SHARED:-1}" != 0 ]; then
+  check shared
+else
+  echo "shared build skipped (GEOGRASP_INSTALL_SHARED=0)"
+fi
