@@ -10,6 +10,11 @@ namespace geograsp {
 
 using detail::DisjointSets;
 
+using Step = std::array<int, 2>;  // (du, dv) on the image grid
+constexpr std::array<Step, 4> kFourNeighbours = {Step{1, 0}, Step{-1, 0}, Step{0, 1}, Step{0, -1}};
+constexpr std::array<Step, 2> kForward = {Step{1, 0}, Step{0, 1}};  // each 4-neighbour pair once
+constexpr std::array<Step, 4> kAcross = {Step{1, 0}, Step{0, 1}, Step{1, 1}, Step{1, -1}};  // boundary directions
+
 std::vector<std::vector<std::uint32_t>> split_concave(const std::vector<Vec3>& pts, std::uint32_t width,
                                                       std::uint32_t height,
                                                       const std::vector<std::vector<std::uint32_t>>& clusters,
@@ -58,10 +63,9 @@ std::vector<std::vector<std::uint32_t>> split_concave(const std::vector<Vec3>& p
   const int k = int(s.normal_step_px);
   const float cos_max = float(std::cos(s.concavity_rad));
   std::vector<char> boundary(n, 0);
-  const int dirs[4][2] = {{1, 0}, {0, 1}, {1, 1}, {1, -1}};
   for (const auto& c : clusters)
     for (std::uint32_t i : c) {
-      for (const auto& dir : dirs) {
+      for (const auto& dir : kAcross) {
         const std::int64_t a = same(i, -k * dir[0], -k * dir[1]), b = same(i, k * dir[0], k * dir[1]);
         if (a < 0 || b < 0) continue;
         const Vec3 &na = normal[std::size_t(a)], &nb = normal[std::size_t(b)];
@@ -82,7 +86,7 @@ std::vector<std::vector<std::uint32_t>> split_concave(const std::vector<Vec3>& p
   for (const auto& c : clusters)
     for (std::uint32_t i : c) {
       if (boundary[i]) continue;
-      for (const auto& dir : {std::array<int, 2>{1, 0}, std::array<int, 2>{0, 1}}) {
+      for (const auto& dir : kForward) {
         const std::int64_t j = same(i, dir[0], dir[1]);
         if (joined(i, j) && !boundary[std::size_t(j)]) sets.unite(i, std::uint32_t(j));
       }
@@ -96,8 +100,7 @@ std::vector<std::vector<std::uint32_t>> split_concave(const std::vector<Vec3>& p
   while (!frontier.empty()) {
     next.clear();
     for (std::uint32_t i : frontier)
-      for (const auto& dir : {std::array<int, 2>{1, 0}, std::array<int, 2>{-1, 0}, std::array<int, 2>{0, 1},
-                              std::array<int, 2>{0, -1}}) {
+      for (const auto& dir : kFourNeighbours) {
         const std::int64_t j = same(i, dir[0], dir[1]);
         if (!joined(i, j) || placed[std::size_t(j)]) continue;
         placed[std::size_t(j)] = 1;
@@ -118,8 +121,7 @@ std::vector<std::vector<std::uint32_t>> split_concave(const std::vector<Vec3>& p
       for (std::uint32_t i : c) {
         const std::uint32_t ri = sets.find(i);
         if (size[ri] >= min_points) continue;
-        for (const auto& dir : {std::array<int, 2>{1, 0}, std::array<int, 2>{-1, 0}, std::array<int, 2>{0, 1},
-                                std::array<int, 2>{0, -1}}) {
+        for (const auto& dir : kFourNeighbours) {
           const std::int64_t j = same(i, dir[0], dir[1]);
           if (!joined(i, j)) continue;
           const std::uint32_t rj = sets.find(std::uint32_t(j));

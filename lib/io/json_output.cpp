@@ -4,6 +4,8 @@
 #include "geograsp/frames.hpp"
 #include "geograsp/json.hpp"
 
+#include "pipeline/settings_json.hpp"
+
 namespace geograsp {
 namespace {
 
@@ -201,10 +203,7 @@ std::string json_text(const json& value) {
   return value.dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
-std::string json_excerpt(const json& value, std::size_t max_chars) {
-  const std::string s = json_text(value);
-  return s.size() > max_chars && max_chars >= 3 ? s.substr(0, max_chars - 3) + "..." : s;
-}
+std::string json_excerpt(const json& value, std::size_t max_chars) { return detail::json_excerpt(value, max_chars); }
 
 json error_json(const std::string& path, const std::string& message) {
   return {{"schema", kSchema}, {"input", {{"path", path}}}, {"error", message}};

@@ -299,7 +299,7 @@ SceneResult compute_grasps(const PointsView& cloud, const CameraFrame& frame, co
   std::vector<std::vector<std::uint32_t>> clusters;
   if (out.table_source == "ransac") {
     clusters = euclidean_clusters(pts, above, s.cluster, int(s.compute.threads));
-    if (s.cluster.method == "convex" && cloud.height > 1 && std::size_t(cloud.width) * cloud.height == pts.size())
+    if (s.cluster.method == "convex")  // organized clouds only: split_concave keeps the others' clusters
       clusters = split_concave(pts, cloud.width, cloud.height, clusters, s.cluster);
   }
   else if (!cropped.empty())

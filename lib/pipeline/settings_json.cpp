@@ -12,11 +12,8 @@ namespace {
 
 using nlohmann::json;
 
-// A value in a message, at most 60 characters (json_excerpt's rule; that one is io's).
-std::string show(const json& v) {
-  const std::string text = v.dump(-1, ' ', false, json::error_handler_t::replace);
-  return text.size() > 60 ? text.substr(0, 57) + "..." : text;
-}
+// A value in a message, at most 60 characters.
+std::string show(const json& v) { return json_excerpt(v, 60); }
 
 std::string last_segment(const std::string& key) {
   return key.substr(key.rfind('.') + 1);
@@ -184,6 +181,11 @@ void apply_config_object(Settings& s, const json& doc, const std::string& origin
 }
 
 }  // namespace
+
+std::string json_excerpt(const json& value, std::size_t max_chars) {
+  const std::string s = value.dump(-1, ' ', false, json::error_handler_t::replace);
+  return s.size() > max_chars && max_chars >= 3 ? s.substr(0, max_chars - 3) + "..." : s;
+}
 
 void apply_settings_value(Settings& s, const std::string& key, const json& value, const std::string& origin) {
   apply_value(s, key, value, origin);

@@ -16,6 +16,8 @@ void apply_settings_value(Settings& settings, const std::string& key, const nloh
                           const std::string& origin);
 /// Applies a configuration document, presets (hand.profile, arm.model) first; throws ConfigError.
 void apply_settings_object(Settings& settings, const nlohmann::json& doc, const std::string& origin);
+/// A JSON value as compact text, cut to max_chars with "..." (geograsp::json_excerpt is this).
+std::string json_excerpt(const nlohmann::json& value, std::size_t max_chars);
 /// Every value, by section.
 nlohmann::json settings_to_json(const Settings& settings);
 /// A value as the configuration document writes it (null for an infinite bound).

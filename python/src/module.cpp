@@ -79,10 +79,6 @@ py::tuple compute(const Points& points, std::uint32_t width, std::uint32_t heigh
   if (double(n) > settings.input.max_points)
     throw geograsp::InputError(name, std::to_string(n) + " points, more than input.max_points (" +
                                          std::to_string(std::int64_t(settings.input.max_points)) + ")");
-  // The caller's float32 C-contiguous array, read in place (no copy): the
-  // library copies it once, into the camera frame. compute_grasps (Python)
-  // keeps the array alive for the call.
-  geograsp::PointsView view{points.data(), n, 3, std::uint32_t(n), 1};
   if (height > 1) {
     if (std::size_t(width) * height != n)
       throw geograsp::InputError(name, "organized as " + std::to_string(height) + " x " + std::to_string(width) +
@@ -91,7 +87,10 @@ py::tuple compute(const Points& points, std::uint32_t width, std::uint32_t heigh
   } else {
     c.width = std::uint32_t(n), c.height = 1;
   }
-  view.width = c.width, view.height = c.height;
+  // The caller's float32 C-contiguous array, read in place (no copy): the
+  // library copies it once, into the camera frame. compute_grasps (Python)
+  // keeps the array alive for the call.
+  const geograsp::PointsView view{points.data(), n, 3, c.width, c.height};
   std::optional<Eigen::Isometry3d> T_cloud_sensor;
   if (!viewpoint.is_none()) {
     in.T_cloud_sensor = to_isometry(viewpoint.cast<Matrix>(), "viewpoint");
