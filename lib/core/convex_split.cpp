@@ -17,14 +17,142 @@ constexpr std::array<Step, 4> kFourNeighbours = {Step{1, 0}, Step{-1, 0}, Step{0
 constexpr std::array<Step, 2> kForward = {Step{1, 0}, Step{0, 1}};  // each 4-neighbour pair once
 constexpr std::array<Step, 4> kAcross = {Step{1, 0}, Step{0, 1}, Step{1, 1}, Step{1, -1}};  // boundary directions
 
+namespace {
+
+constexpr std::int32_t kNone = -1;
+
+// The most frequent value of v (ties: the smallest); v not empty.
+std::size_t most_frequent(std::vector<std::size_t> v) {
+  std::sort(v.begin(), v.end());
+  std::size_t best = v[0], best_count = 0;
+  for (std::size_t a = 0; a < v.size();) {
+    std::size_t e = a;
+    while (e < v.size() && v[e] == v[a]) ++e;
+    if (e - a > best_count) best_count = e - a, best = v[a];
+    a = e;
+  }
+  return best;
+}
+
+// Pieces of the split that cannot stand alone join a piece they touch, up to three passes:
+// - one resting on a piece (its lowest points within cluster.tolerance_m of that piece's highest)
+//   when that piece's top (its highest tolerance_m) is less than top_face_share a face parallel to
+//   the table (normals within top_face_rad): objects stand on faces, a figure's head on its body
+//   meets none;
+// - one that hangs: its lowest points hang_lift_m or more above the lowest of a piece it touches, it
+//   rests on none, and below its lower edge the camera sees the table in 3 or more columns and a
+//   quarter or more of them (a nearer surface may hide what holds it up, any object seen there may
+//   carry it): a mug's handle.
+// Heights are 2nd and 98th percentiles (without strays). The image's down must be the table's down
+// (normal.y < -0.3 in the camera frame, y down); otherwise nothing joins.
+void rejoin_unsupported(const std::vector<Vec3>& pts, std::uint32_t width, std::uint32_t height,
+                        const std::vector<std::int32_t>& owner, DisjointSets& sets,
+                        const std::vector<std::vector<std::uint32_t>>& clusters, const std::vector<Vec3>& normal,
+                        const Support& support, const ClusterSettings& s) {
+  if (!(support.table.normal.y() < -0.3f)) return;
+  const int W = int(width), H = int(height);
+  const float tol = float(s.tolerance_m), cos_face = float(std::cos(s.top_face_rad));
+  const auto finite = [](const Vec3& p) {
+    return std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z());
+  };
+  std::vector<std::int64_t> slot(pts.size(), -1);
+  std::vector<std::uint32_t> piece_of(pts.size(), 0);  // a pixel's piece (this pass, this cluster)
+  for (const auto& cluster : clusters)
+    for (int pass = 0; pass < 3; ++pass) {
+      // The cluster's pieces, each with its pixels in raster order (clusters are ascending), and its
+      // lowest and highest points; a cluster the split left whole has nothing to join.
+      std::vector<std::uint32_t> roots;
+      std::vector<std::vector<std::uint32_t>> members;
+      for (std::uint32_t i : cluster) {
+        const std::uint32_t root = sets.find(i);
+        if (slot[root] < 0 || slot[root] >= std::int64_t(roots.size()) || roots[std::size_t(slot[root])] != root)
+          slot[root] = std::int64_t(roots.size()), roots.push_back(root), members.emplace_back();
+        piece_of[i] = std::uint32_t(slot[root]);
+        members[std::size_t(slot[root])].push_back(i);
+      }
+      if (roots.size() < 2) break;
+      const std::int32_t id = owner[cluster[0]];
+      const auto piece = [&](std::size_t i) { return std::size_t(piece_of[i]); };
+      std::vector<float> low(roots.size()), high(roots.size());
+      for (std::size_t k = 0; k < roots.size(); ++k) {
+        std::vector<float> h;
+        h.reserve(members[k].size());
+        for (std::uint32_t i : members[k]) h.push_back(support.table.signed_distance(pts[i]));
+        const std::size_t a = h.size() / 50, b = h.size() - 1 - h.size() / 50;
+        std::nth_element(h.begin(), h.begin() + std::ptrdiff_t(a), h.end());
+        low[k] = h[a];
+        std::nth_element(h.begin(), h.begin() + std::ptrdiff_t(b), h.end());
+        high[k] = h[b];
+      }
+      const auto top_is_face = [&](std::size_t k) {
+        std::size_t band = 0, face = 0;
+        for (std::uint32_t i : members[k]) {
+          if (support.table.signed_distance(pts[i]) < high[k] - tol) continue;
+          ++band;
+          face += normal[i].dot(support.table.normal) >= cos_face;
+        }
+        return double(face) >= s.top_face_share * double(band);
+      };
+      std::vector<std::array<std::size_t, 3>> joins;  // (size, piece, the piece it joins)
+      for (std::size_t k = 0; k < roots.size(); ++k) {
+        const auto& px = members[k];
+        std::vector<std::size_t> rests_on, hangs_from;  // one entry per contact
+        for (std::uint32_t i : px) {
+          const int u = int(i % width), v = int(i / width);
+          for (const auto& dir : kFourNeighbours) {
+            const int uu = u + dir[0], vv = v + dir[1];
+            if (uu < 0 || vv < 0 || uu >= W || vv >= H) continue;
+            const std::size_t j = std::size_t(vv) * width + std::size_t(uu);
+            if (owner[j] != owner[i]) continue;
+            const std::size_t other = piece(j);
+            if (other == k) continue;
+            if (double(low[k]) >= double(high[other]) - s.tolerance_m)
+              rests_on.push_back(other);
+            else if (double(low[k]) >= double(low[other]) + s.hang_lift_m)
+              hangs_from.push_back(other);
+          }
+        }
+        if (!rests_on.empty()) {
+          const std::size_t under = most_frequent(rests_on);
+          if (!top_is_face(under)) joins.push_back({px.size(), k, under});
+          continue;
+        }
+        if (hangs_from.empty()) continue;
+        // Each column's lowest pixel, and what the view meets below it.
+        std::vector<std::int64_t> bottom(width, -1);
+        for (std::uint32_t i : px) bottom[i % width] = std::max(bottom[i % width], std::int64_t(i));
+        std::size_t open = 0, seen = 0;
+        for (std::int64_t b : bottom) {
+          if (b < 0) continue;
+          const Vec3& pb = pts[std::size_t(b)];
+          const int u = int(std::size_t(b) % width), v = int(std::size_t(b) / width);
+          for (int step = 1; step <= 3 && v + step < H; ++step) {
+            const std::size_t j = std::size_t(v + step) * width + std::size_t(u);
+            const Vec3& pj = pts[j];
+            if (!finite(pj) || (owner[j] == id && piece(j) == k)) continue;
+            ++seen;
+            open +=
+                !(pj.norm() < pb.norm() - tol) && double(support.table.signed_distance(pj)) < support.table_threshold_m;
+            break;
+          }
+        }
+        if (open >= 3 && 4 * open >= seen) joins.push_back({px.size(), k, most_frequent(hangs_from)});
+      }
+      if (joins.empty()) break;
+      std::sort(joins.begin(), joins.end());  // smallest first
+      for (const auto& [size, k, into] : joins) sets.unite(sets.find(roots[k]), sets.find(roots[into]));
+    }
+}
+
+}  // namespace
+
 std::vector<std::vector<std::uint32_t>> split_concave(const std::vector<Vec3>& pts, std::uint32_t width,
                                                       std::uint32_t height,
                                                       const std::vector<std::vector<std::uint32_t>>& clusters,
-                                                      const ClusterSettings& s) {
+                                                      const ClusterSettings& s, const Support* support) {
   const std::size_t n = pts.size();
   if (height <= 1 || std::size_t(width) * height != n || clusters.empty()) return clusters;
   const int W = int(width), H = int(height);
-  constexpr std::int32_t kNone = -1;
   std::vector<std::int32_t> owner(n, kNone);
   for (std::size_t c = 0; c < clusters.size(); ++c)
     for (std::uint32_t i : clusters[c]) owner[i] = std::int32_t(c);
@@ -132,7 +260,8 @@ std::vector<std::vector<std::uint32_t>> split_concave(const std::vector<Vec3>& p
       }
     if (contacts.empty()) break;
     std::sort(contacts.begin(), contacts.end());
-    // For each small region (ascending by root), the neighbour with the most contacts (ties: the larger, then the lower root).
+    // For each small region (ascending by root), the neighbour with the most contacts (ties: the larger, then the lower
+    // root).
     for (std::size_t a = 0; a < contacts.size();) {
       std::size_t b = a;
       std::uint32_t best = contacts[a].second, best_count = 0;
@@ -147,6 +276,8 @@ std::vector<std::vector<std::uint32_t>> split_concave(const std::vector<Vec3>& p
       a = b;
     }
   }
+
+  if (support) rejoin_unsupported(pts, width, height, owner, sets, clusters, normal, *support, s);
 
   // Regions as clusters, sizes as euclidean_clusters', largest first, ties by first index.
   std::vector<std::vector<std::uint32_t>> out;
@@ -170,7 +301,7 @@ std::vector<std::vector<std::uint32_t>> split_concave(const std::vector<Vec3>& p
 
 std::vector<std::vector<std::uint32_t>> split_concave_projected(const std::vector<Vec3>& pts,
                                                                 const std::vector<std::vector<std::uint32_t>>& clusters,
-                                                                const ClusterSettings& s) {
+                                                                const ClusterSettings& s, const Support* support) {
   const double cell_rad = s.convex_cell_rad;
   if (clusters.empty() || !(cell_rad > 0)) return clusters;
   // The clusters' points on an image grid of cell_rad cells seen from the origin (the camera), the
@@ -220,13 +351,24 @@ std::vector<std::vector<std::uint32_t>> split_concave_projected(const std::vecto
       grid_clusters[std::size_t(cluster_of[kept[cell]])].push_back(std::uint32_t(cell));
       ++cells;
     }
+  // The rest of the cloud (the table, what lies beyond) in the cells no cluster holds, the nearest
+  // point of each: what the view sees past a piece, for the support test.
+  if (support)
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      if (cluster_of[i] >= 0 || !project(pts[i], u, v)) continue;
+      const double cu = std::floor(u) - u0, cv = std::floor(v) - v0;
+      if (cu < 0 || cv < 0 || cu >= w || cv >= h) continue;
+      const std::size_t cell = std::size_t(cv) * W + std::size_t(cu);
+      if (kept[cell] != kEmpty) continue;
+      Vec3& g = grid[cell];
+      if (!(g.z() <= pts[i].z())) g = pts[i];  // NaN (empty) or farther
+    }
   // Sizes in cells: the split's small-region rule with min_points scaled to cells; the clusters' own size
   // limits apply to the points afterwards.
   ClusterSettings in_cells = s;
-  in_cells.min_points =
-      std::max<std::int64_t>(1, std::llround(double(s.min_points) * double(cells) / double(count)));
+  in_cells.min_points = std::max<std::int64_t>(1, std::llround(double(s.min_points) * double(cells) / double(count)));
   in_cells.max_points = std::numeric_limits<std::int64_t>::max();
-  const auto pieces = split_concave(grid, W, H, grid_clusters, in_cells);
+  const auto pieces = split_concave(grid, W, H, grid_clusters, in_cells, support);
   std::vector<std::int32_t> piece_of_cell(kept.size(), -1);
   for (std::size_t k = 0; k < pieces.size(); ++k)
     for (std::uint32_t cell : pieces[k]) piece_of_cell[cell] = std::int32_t(k);
@@ -242,9 +384,12 @@ std::vector<std::vector<std::uint32_t>> split_concave_projected(const std::vecto
   for (std::size_t c = 0; c < clusters.size(); ++c)
     for (std::uint32_t i : clusters[c]) {
       const std::int32_t k = cell_of[i] == kEmpty ? -1 : piece_of_cell[cell_of[i]];
-      if (k >= 0) out[std::size_t(k)].push_back(i);
-      else if (largest[c] >= 0) out[std::size_t(largest[c])].push_back(i);
-      else rest[c].push_back(i);
+      if (k >= 0)
+        out[std::size_t(k)].push_back(i);
+      else if (largest[c] >= 0)
+        out[std::size_t(largest[c])].push_back(i);
+      else
+        rest[c].push_back(i);
     }
   for (auto& r : rest)
     if (!r.empty()) out.push_back(std::move(r));

@@ -363,10 +363,15 @@ SceneResult compute_grasps(const PointsView& cloud, const CameraFrame& frame, co
     if (s.grasp.method == "completed")  // ours; the paper's and the original code's keep the paper's clusters
       clusters = join_by_shadows(pts, std::move(clusters), out.table.plane, s.cluster.join_gap_m,
                                  s.cluster.join_lift_m);
-    if (s.cluster.method == "convex")  // organized clouds on their image grid, others projected onto one
+    if (s.cluster.method == "convex") {  // organized clouds on their image grid, others projected onto one
+      Support support;
+      support.table = out.table.plane;
+      support.table_threshold_m = s.table.distance_threshold_m;
+      const Support* held = s.cluster.hang_lift_m > 0 ? &support : nullptr;  // 0: no rejoining
       clusters = cloud.height > 1 && std::size_t(cloud.width) * cloud.height == pts.size()
-                     ? split_concave(pts, cloud.width, cloud.height, clusters, s.cluster)
-                     : split_concave_projected(pts, clusters, s.cluster);
+                     ? split_concave(pts, cloud.width, cloud.height, clusters, s.cluster, held)
+                     : split_concave_projected(pts, clusters, s.cluster, held);
+    }
   }
   else if (!cropped.empty())
     clusters.push_back(cropped);

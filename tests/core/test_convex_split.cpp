@@ -27,13 +27,15 @@ struct Found {
   std::map<std::uint32_t, double> best_iou;
 };
 
-Found segment(const std::vector<synth::Shape>& shapes, const std::string& method, double elevation_rad = 0.6) {
+Found segment(const std::vector<synth::Shape>& shapes, const std::string& method, double elevation_rad = 0.6,
+              const std::vector<std::string>& overrides = {}) {
   const synth::Camera cam = test::side_camera(elevation_rad);
   const synth::Table table;
   const Cloud cloud = synth::render(cam, shapes, &table);
   Settings s;
   s.grasp.method = "paper";
   apply_override(s, "cluster.method=" + method);
+  for (const auto& o : overrides) apply_override(s, o);
 #ifdef GEOGRASP_HAS_LCCP
   if (method == "lccp") register_lccp();
 #endif
@@ -72,6 +74,35 @@ TEST_CASE("convex split: a box standing on a larger box, set back, comes apart",
     CHECK(iou > 0.8);
   }
   CHECK(segment(shapes, "euclidean").objects == 1);
+}
+
+TEST_CASE("convex split: a ball on a ball (a snowman) is one object; a box on a box's top face is two", "[clusters]") {
+  // The upper ball sinks 1 cm into the lower one: the split cuts at the waist, and the upper piece
+  // rests on a top with no face parallel to the table, so it joins. The box above rests on a face.
+  synth::Shape lower = test::resting(synth::ShapeKind::ellipsoid, {0.08, 0.08, 0.08}, 0, 0);
+  synth::Shape upper = test::resting(synth::ShapeKind::ellipsoid, {0.06, 0.06, 0.06}, 0, 0);
+  upper.T_world_shape.translation().z() += 0.07;
+  CHECK(segment({lower, upper}, "convex").objects == 1);
+  CHECK(segment({lower, upper}, "convex", 0.6, {"cluster.top_face_share=0"}).objects == 2);
+  const std::vector<synth::Shape> boxes = {box_at({0.12, 0.10, 0.05}, {0, 0, 0}),
+                                           box_at({0.06, 0.05, 0.06}, {0, 0.02, 0.05})};
+  CHECK(segment(boxes, "convex").objects == 2);
+}
+
+TEST_CASE("convex split: the bundled Olaf and Horn standing stay whole; cut at their waists without the face rule",
+          "[clusters]") {
+  for (const char* name : {"olaf_standing", "horn_standing"}) {
+    INFO(name);
+    const std::string file = test::source_path(std::string("data/samples/objects/") + name + ".pcd");
+    const test::Run whole = test::run_file(file, {"grasp.method=paper", "cluster.method=convex"});
+    REQUIRE(whole.result.objects.size() == 1);
+    // As whole as the Euclidean cluster (both lose the band the table's threshold takes: 0.886 for the Horn).
+    const test::Run euclid = test::run_file(file, {"grasp.method=paper"});
+    CHECK(test::best_iou_per_label(whole.loaded.cloud.labels, whole.result.objects, 2).at(2) >=
+          test::best_iou_per_label(euclid.loaded.cloud.labels, euclid.result.objects, 2).at(2) - 0.005);
+    CHECK(test::run_file(file, {"grasp.method=paper", "cluster.method=convex", "cluster.top_face_share=0"})
+              .result.objects.size() >= 2);
+  }
 }
 
 TEST_CASE("convex split: single convex objects stay whole", "[clusters]") {

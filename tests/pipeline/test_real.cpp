@@ -102,6 +102,40 @@ TEST_CASE("the OSD scenes with cluster.method = convex: the stacked and touching
   }
 }
 
+namespace {
+
+// The share of the largest Euclidean object's points that the convex object holding most of them holds.
+double kept_whole(const test::Run& euclid, const test::Run& convex) {
+  const auto& whole = euclid.result.objects.at(0).indices;  // largest first
+  std::vector<std::uint32_t> in_whole(euclid.loaded.cloud.size(), 0);
+  for (std::uint32_t i : whole) in_whole[i] = 1;
+  std::size_t best = 0;
+  for (const ObjectResult& o : convex.result.objects) {
+    std::size_t n = 0;
+    for (std::uint32_t i : o.indices) n += in_whole[i];
+    best = std::max(best, n);
+  }
+  return double(best) / double(whole.size());
+}
+
+}  // namespace
+
+TEST_CASE("cluster.method = convex keeps a mug with its handle one object: the pieces that hang rejoin", "[real]") {
+  // PCL's mug scene (organized) and gpd's (unorganized: projected onto a grid), with
+  // config/clutter.json (convex, 6 mm table threshold). The split cuts the handle (and gpd's mug's
+  // inside) off along concave folds; the cut pieces hang beside the body, the table seen below them,
+  // and join it again.
+  const std::string clutter = "config/clutter.json";
+  for (const char* f : {"table_scene_mug_stereo_textured.pcd", "gpd_table_mug.pcd"}) {
+    INFO(f);
+    const test::Run euclid = test::run_file(test::sample(f), {"grasp.method=paper", "cluster.method=euclidean"}, clutter);
+    const test::Run convex = test::run_file(test::sample(f), {"grasp.method=paper"}, clutter);
+    const test::Run cut = test::run_file(test::sample(f), {"grasp.method=paper", "cluster.hang_lift_m=0"}, clutter);
+    CHECK(kept_whole(euclid, convex) >= 0.97);
+    CHECK(kept_whole(euclid, cut) < 0.96);
+  }
+}
+
 TEST_CASE("osd scenes, completed (the default): a grasp across each object, or too wide for the hand", "[real]") {
   for (const char* f : {"osd_learn0.pcd", "osd_learn28.pcd", "osd_learn33.pcd", "osd_learn40.pcd"}) {
     INFO(f);

@@ -66,6 +66,9 @@ struct ClusterSettings {
   double lccp_concavity_rad = 0.4363;  ///< lccp: concavity tolerance (25 degrees)
   double join_gap_m = 0.005;  ///< completed: clusters whose table shadows come this close, without overlapping, join
   double join_lift_m = 0.01;  ///< completed: overlapping shadows join when one lies wholly this far above the other
+  double hang_lift_m = 0.005;  ///< convex: a piece this far above the lowest of one it touches, the table seen below it, joins it
+  double top_face_rad = 0.2618;  ///< convex: a piece resting on another stays apart when that one's top is a face within this of the table
+  double top_face_share = 0.33;  ///< convex: ... in at least this share of its top
 };
 
 /// Stages 4-9: one object.
@@ -267,6 +270,21 @@ void for_each_param(S& s, F&& f) {
                      "cells this wide (a Kinect pixel: 0.0019), the nearest point of each cell standing for it, and "
                      "split there as an organized cloud is; each point follows its cell.",
               0.0001, 0.05});
+  f("cluster.hang_lift_m", s.cluster.hang_lift_m,
+    ParamSpec{"m", "convex: a piece of the split that hangs joins the piece it touches most: its lowest points (2nd "
+                   "percentile) lie this far above the lowest of a piece it touches, it rests on none, and below its "
+                   "lower edge the camera sees the table in at least a quarter of its columns (a mug's handle). 0 "
+                   "turns off both rejoining rules (this and cluster.top_face_share's).",
+              0, 1});
+  f("cluster.top_face_rad", s.cluster.top_face_rad,
+    ParamSpec{"rad", "convex: a piece of the split resting on another (its lowest points within cluster.tolerance_m of "
+                     "that one's highest) stays apart only when the top of the one below (its highest "
+                     "cluster.tolerance_m) has normals within this angle of the table's in at least "
+                     "cluster.top_face_share of its points: objects stand on faces; a figure's head on its body meets "
+                     "none, and joins it.",
+              0, 1.5708});
+  f("cluster.top_face_share", s.cluster.top_face_share,
+    ParamSpec{"", "convex: see cluster.top_face_rad; 0 keeps every resting piece apart.", 0, 1});
   f("cluster.lccp_voxel_m", s.cluster.lccp_voxel_m,
     ParamSpec{"m", "lccp: voxel size of PCL's supervoxels (the octree's leaf).", 0.001, 1});
   f("cluster.lccp_seed_m", s.cluster.lccp_seed_m,
