@@ -368,7 +368,7 @@ SceneResult compute_grasps(const PointsView& cloud, const CameraFrame& frame, co
       support.table = out.table.plane;
       support.table_threshold_m = s.table.distance_threshold_m;
       const Support* held = s.cluster.hang_lift_m > 0 ? &support : nullptr;  // 0: no rejoining
-      clusters = cloud.height > 1 && std::size_t(cloud.width) * cloud.height == pts.size()
+      clusters = cloud.organized()  // its grid matches its points
                      ? split_concave(pts, cloud.width, cloud.height, clusters, s.cluster, held)
                      : split_concave_projected(pts, clusters, s.cluster, held);
     }

@@ -1,6 +1,7 @@
 // cluster.method = convex (core/convex_split.hpp) on rendered tabletop scenes
 // with per-point truth: touching objects come apart, single objects stay whole.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -103,6 +104,36 @@ TEST_CASE("convex split: the bundled Olaf and Horn standing stay whole; cut at t
     CHECK(test::run_file(file, {"grasp.method=paper", "cluster.method=convex", "cluster.top_face_share=0"})
               .result.objects.size() >= 2);
   }
+}
+
+TEST_CASE("an object split by an occluder gives two segments, as OSD labels it, with every method", "[clusters]") {
+  // A cylinder lying across the view behind a tall box: the box hides the cylinder's middle, and its
+  // two visible ends are two objects (OSD labels the visible parts of an occluded object apart).
+  const synth::Shape box = box_at({0.05, 0.04, 0.16}, {0, -0.04, 0});  // label 2
+  synth::Shape cylinder = test::resting(synth::ShapeKind::cylinder, {0.06, 0.06, 0.25}, M_PI / 2, M_PI / 2);
+  cylinder.T_world_shape.translation().y() += 0.08;  // label 3, behind
+  const synth::Table table;
+  const Cloud cloud = synth::render(test::side_camera(0.6), {box, cylinder}, &table);
+  for (const char* method : {"euclidean", "convex"})
+    for (const char* grasp : {"paper", "completed"}) {  // completed joins clusters by their shadows first
+      INFO(method << ", " << grasp);
+      Settings s;
+      apply_override(s, std::string("cluster.method=") + method);
+      apply_override(s, std::string("grasp.method=") + grasp);
+      const SceneResult r = compute_grasps(cloud, CameraFrame{}, s);
+      REQUIRE(r.objects.size() == 3);
+      std::map<std::uint32_t, int> objects_of;  // shape label -> objects it is most of
+      for (const ObjectResult& o : r.objects) {
+        std::map<std::uint32_t, std::size_t> count;
+        for (std::uint32_t i : o.indices) ++count[cloud.labels[i]];
+        const auto most = std::max_element(count.begin(), count.end(),
+                                           [](const auto& x, const auto& y) { return x.second < y.second; });
+        CHECK(double(most->second) >= 0.95 * double(o.indices.size()));
+        ++objects_of[most->first];
+      }
+      CHECK(objects_of[2] == 1);
+      CHECK(objects_of[3] == 2);
+    }
 }
 
 TEST_CASE("convex split: single convex objects stay whole", "[clusters]") {

@@ -39,6 +39,8 @@ struct PointsView {
   std::uint32_t height = 1;
 
   std::size_t size() const { return count; }
+  /// The one test of a usable image grid: height > 1 and width * height points.
+  bool organized() const { return height > 1 && std::size_t(width) * height == count; }
   Vec3 operator[](std::size_t i) const {
     const float* p = xyz + i * stride;
     return Vec3(p[0], p[1], p[2]);
