@@ -418,17 +418,18 @@ SceneResult compute_grasps(const PointsView& cloud, const CameraFrame& frame, co
     detail::parallel_for(grasps.size(), int(s.compute.threads), [&](std::size_t i) {
       Grasp& g = *grasps[i].second;
       const Vec3& axis = grasps[i].first->axis.axis;
+      HandPose pose = hand_pose(g.contacts, axis, out.table_normal, s.hand);
       if (s.grasp.method == "completed" && out.table.found) {
         // Ours: the thumb on the contact that keeps the palm higher above the table.
-        const HandPose as_found = hand_pose(g.contacts, axis, out.table_normal, s.hand);
-        const HandPose swapped = hand_pose({g.contacts[1], g.contacts[0]}, axis, out.table_normal, s.hand);
-        if (palm_height_m(swapped, out.table.plane, s.hand) > palm_height_m(as_found, out.table.plane, s.hand) + 1e-6) {
+        HandPose swapped = hand_pose({g.contacts[1], g.contacts[0]}, axis, out.table_normal, s.hand);
+        if (palm_height_m(swapped, out.table.plane, s.hand) > palm_height_m(pose, out.table.plane, s.hand) + 1e-6) {
           std::swap(g.contacts[0], g.contacts[1]);
           std::swap(g.normals[0], g.normals[1]);
           std::swap(g.curvatures[0], g.curvatures[1]);
+          pose = std::move(swapped);
         }
       }
-      const HandPose& h = g.hand.emplace(hand_pose(g.contacts, axis, out.table_normal, s.hand));
+      const HandPose& h = g.hand.emplace(std::move(pose));
       if (!s.arm.enabled) return;
       g.arm = plan_arm(arm,
                        {T_base_camera * h.T_camera_pregrasp * T_palm_flange, T_base_camera * h.T_camera_palm * T_palm_flange,
