@@ -119,8 +119,13 @@ void rejoin_unsupported(const std::vector<Vec3>& pts, std::uint32_t width, std::
         }
         if (hangs_from.empty()) continue;
         // Each column's lowest pixel, and what the view meets below it.
-        std::vector<std::int64_t> bottom(width, -1);
-        for (std::uint32_t i : px) bottom[i % width] = std::max(bottom[i % width], std::int64_t(i));
+        std::uint32_t u_lo = width, u_hi = 0;  // the piece's columns (not the image's: no allocation per piece)
+        for (std::uint32_t i : px) u_lo = std::min(u_lo, i % width), u_hi = std::max(u_hi, i % width);
+        std::vector<std::int64_t> bottom(std::size_t(u_hi - u_lo) + 1, -1);
+        for (std::uint32_t i : px) {
+          std::int64_t& b = bottom[i % width - u_lo];
+          b = std::max(b, std::int64_t(i));
+        }
         std::size_t open = 0, seen = 0;
         for (std::int64_t b : bottom) {
           if (b < 0) continue;

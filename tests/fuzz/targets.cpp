@@ -246,7 +246,7 @@ void grasp(const std::uint8_t* data, std::size_t size) {
     const geograsp::CameraFrame frame = geograsp::camera_frame(loaded, s.input);
     const geograsp::SceneResult r = geograsp::compute_grasps(c, frame, s);
     check_scene(r, geograsp::scene_json(loaded, r, s));
-    if (c.organized()) {  // and the image-grid segmentation on the same grid
+    {  // and the image-grid segmentation: on the cloud's grid, or the one an unorganized cloud is projected onto
       s.cluster.method = "convex";
       const geograsp::SceneResult split = geograsp::compute_grasps(c, frame, s);
       check_scene(split, geograsp::scene_json(loaded, split, s));
