@@ -21,6 +21,15 @@ namespace {
 
 constexpr std::int32_t kNone = -1;
 
+// The pixel du, dv from pixel i when it lies on the grid and in the same cluster (owner), or -1.
+inline std::int64_t same_cluster(const std::vector<std::int32_t>& owner, std::uint32_t width, std::uint32_t height,
+                                 std::uint32_t i, int du, int dv) {
+  const int u = int(i % width) + du, v = int(i / width) + dv;
+  if (u < 0 || v < 0 || u >= int(width) || v >= int(height)) return -1;
+  const std::size_t j = std::size_t(v) * width + std::size_t(u);
+  return owner[j] == owner[i] ? std::int64_t(j) : -1;
+}
+
 // The most frequent value of v (ties: the smallest); v not empty.
 std::size_t most_frequent(std::vector<std::size_t> v) {
   std::sort(v.begin(), v.end());
@@ -50,11 +59,8 @@ void rejoin_unsupported(const std::vector<Vec3>& pts, std::uint32_t width, std::
                         const std::vector<std::vector<std::uint32_t>>& clusters, const std::vector<Vec3>& normal,
                         const Support& support, const ClusterSettings& s) {
   if (!(support.table.normal.y() < -0.3f)) return;
-  const int W = int(width), H = int(height);
+  const int H = int(height);
   const float tol = float(s.tolerance_m), cos_face = float(std::cos(s.top_face_rad));
-  const auto finite = [](const Vec3& p) {
-    return std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z());
-  };
   std::vector<std::int64_t> slot(pts.size(), -1);
   std::vector<std::uint32_t> piece_of(pts.size(), 0);  // a pixel's piece (this pass, this cluster)
   for (const auto& cluster : clusters)
@@ -97,21 +103,17 @@ void rejoin_unsupported(const std::vector<Vec3>& pts, std::uint32_t width, std::
       for (std::size_t k = 0; k < roots.size(); ++k) {
         const auto& px = members[k];
         std::vector<std::size_t> rests_on, hangs_from;  // one entry per contact
-        for (std::uint32_t i : px) {
-          const int u = int(i % width), v = int(i / width);
+        for (std::uint32_t i : px)
           for (const auto& dir : kFourNeighbours) {
-            const int uu = u + dir[0], vv = v + dir[1];
-            if (uu < 0 || vv < 0 || uu >= W || vv >= H) continue;
-            const std::size_t j = std::size_t(vv) * width + std::size_t(uu);
-            if (owner[j] != owner[i]) continue;
-            const std::size_t other = piece(j);
+            const std::int64_t j = same_cluster(owner, width, height, i, dir[0], dir[1]);
+            if (j < 0) continue;
+            const std::size_t other = piece(std::size_t(j));
             if (other == k) continue;
             if (double(low[k]) >= double(high[other]) - s.tolerance_m)
               rests_on.push_back(other);
             else if (double(low[k]) >= double(low[other]) + s.hang_lift_m)
               hangs_from.push_back(other);
           }
-        }
         if (!rests_on.empty()) {
           const std::size_t under = most_frequent(rests_on);
           if (!top_is_face(under)) joins.push_back({px.size(), k, under});
@@ -134,7 +136,7 @@ void rejoin_unsupported(const std::vector<Vec3>& pts, std::uint32_t width, std::
           for (int step = 1; step <= 3 && v + step < H; ++step) {
             const std::size_t j = std::size_t(v + step) * width + std::size_t(u);
             const Vec3& pj = pts[j];
-            if (!finite(pj) || (owner[j] == id && piece(j) == k)) continue;
+            if (!is_finite(pj) || (owner[j] == id && piece(j) == k)) continue;
             ++seen;
             open +=
                 !(pj.norm() < pb.norm() - tol) && double(support.table.signed_distance(pj)) < support.table_threshold_m;
@@ -157,17 +159,10 @@ std::vector<std::vector<std::uint32_t>> split_concave(const std::vector<Vec3>& p
                                                       const ClusterSettings& s, const Support* support) {
   const std::size_t n = pts.size();
   if (height <= 1 || std::size_t(width) * height != n || clusters.empty()) return clusters;
-  const int W = int(width), H = int(height);
   std::vector<std::int32_t> owner(n, kNone);
   for (std::size_t c = 0; c < clusters.size(); ++c)
     for (std::uint32_t i : clusters[c]) owner[i] = std::int32_t(c);
-  // The pixel (u, v) of the same cluster, or -1.
-  auto same = [&](std::uint32_t i, int du, int dv) -> std::int64_t {
-    const int u = int(i % width) + du, v = int(i / width) + dv;
-    if (u < 0 || v < 0 || u >= W || v >= H) return -1;
-    const std::size_t j = std::size_t(v) * width + std::size_t(u);
-    return owner[j] == owner[i] ? std::int64_t(j) : -1;
-  };
+  auto same = [&](std::uint32_t i, int du, int dv) { return same_cluster(owner, width, height, i, du, dv); };
 
   // Normals: central differences across one pixel, averaged over a window.
   const int h = 1, r = int(s.normal_window_px) / 2;
