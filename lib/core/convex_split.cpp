@@ -51,7 +51,10 @@ std::size_t most_frequent(std::vector<std::size_t> v) {
 // - one that hangs: its lowest points hang_lift_m or more above the lowest of a piece it touches, it
 //   rests on none, and below its lower edge the camera sees the table in 3 or more columns and a
 //   quarter or more of them (a nearer surface may hide what holds it up, any object seen there may
-//   carry it): a mug's handle.
+//   carry it): a mug's handle;
+// - one that touches no other piece on the grid (unseen pixels between them) hangs as above from the
+//   nearest piece (centroids) its lowest points lie hang_lift_m or more above, and its own object's
+//   farther surface below its edge counts as the table: a bunny's head hides where it meets its body.
 // Heights are 2nd and 98th percentiles (without strays). The image's down must be the table's down
 // (normal.y < -0.3 in the camera frame, y down); otherwise nothing joins.
 void rejoin_unsupported(const std::vector<Vec3>& pts, std::uint32_t width, std::uint32_t height,
@@ -90,6 +93,11 @@ void rejoin_unsupported(const std::vector<Vec3>& pts, std::uint32_t width, std::
         std::nth_element(h.begin(), h.begin() + std::ptrdiff_t(b), h.end());
         high[k] = h[b];
       }
+      std::vector<Vec3> centroid(roots.size(), Vec3::Zero());
+      for (std::size_t k = 0; k < roots.size(); ++k) {
+        for (std::uint32_t i : members[k]) centroid[k] += pts[i];
+        centroid[k] /= float(members[k].size());
+      }
       const auto top_is_face = [&](std::size_t k) {
         std::size_t band = 0, face = 0;
         for (std::uint32_t i : members[k]) {
@@ -103,17 +111,33 @@ void rejoin_unsupported(const std::vector<Vec3>& pts, std::uint32_t width, std::
       for (std::size_t k = 0; k < roots.size(); ++k) {
         const auto& px = members[k];
         std::vector<std::size_t> rests_on, hangs_from;  // one entry per contact
+        const auto contact = [&](std::size_t other) {
+          if (std::int64_t(members[other].size()) < s.min_points) return;  // a stray the output drops
+          if (double(low[k]) >= double(high[other]) - s.tolerance_m)
+            rests_on.push_back(other);
+          else if (double(low[k]) >= double(low[other]) + s.hang_lift_m)
+            hangs_from.push_back(other);
+        };
+        bool touches = false;
         for (std::uint32_t i : px)
           for (const auto& dir : kFourNeighbours) {
             const std::int64_t j = same_cluster(owner, width, height, i, dir[0], dir[1]);
-            if (j < 0) continue;
-            const std::size_t other = piece(std::size_t(j));
-            if (other == k) continue;
-            if (double(low[k]) >= double(high[other]) - s.tolerance_m)
-              rests_on.push_back(other);
-            else if (double(low[k]) >= double(low[other]) + s.hang_lift_m)
-              hangs_from.push_back(other);
+            if (j < 0 || piece(std::size_t(j)) == k) continue;
+            touches = true;
+            contact(piece(std::size_t(j)));
           }
+        // A piece that meets none (what holds it is hidden behind it: a bunny's head in front of
+        // its body) may hang from the nearest piece (centroids) it floats above.
+        if (!touches && rests_on.empty() && hangs_from.empty()) {
+          double best = std::numeric_limits<double>::max();
+          for (std::size_t q = 0; q < roots.size(); ++q) {
+            if (q == k || std::int64_t(members[q].size()) < s.min_points ||
+                !(double(low[k]) >= double(low[q]) + s.hang_lift_m))
+              continue;
+            const double d = (centroid[k] - centroid[q]).squaredNorm();
+            if (d < best) best = d, hangs_from.assign(1, q);
+          }
+        }
         if (!rests_on.empty()) {
           const std::size_t under = most_frequent(rests_on);
           if (!top_is_face(under)) joins.push_back({px.size(), k, under});
@@ -138,8 +162,10 @@ void rejoin_unsupported(const std::vector<Vec3>& pts, std::uint32_t width, std::
             const Vec3& pj = pts[j];
             if (!is_finite(pj) || (owner[j] == id && piece(j) == k)) continue;
             ++seen;
+            // Open: the table, or for a piece that meets none its own object's farther surface.
             open +=
-                !(pj.norm() < pb.norm() - tol) && double(support.table.signed_distance(pj)) < support.table_threshold_m;
+                !(pj.norm() < pb.norm() - tol) &&
+                ((!touches && owner[j] == id) || double(support.table.signed_distance(pj)) < support.table_threshold_m);
             break;
           }
         }

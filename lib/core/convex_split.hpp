@@ -13,7 +13,9 @@
 // whose top is no face parallel to the table (cluster.top_face_rad,
 // top_face_share: a figure's head on its body; objects stand on faces), and
 // one that hangs beside a piece reaching lower, the camera seeing the table
-// below it (cluster.hang_lift_m: a mug's handle). An unorganized cloud (in the
+// below it (cluster.hang_lift_m: a mug's handle), or that touches no piece on
+// the grid and floats above the nearest (a bunny's head in front of its body,
+// its own farther surface below it counting as the table). An unorganized cloud (in the
 // camera frame) is projected onto an image grid of cluster.convex_cell_rad
 // cells first, the nearest point of each cell standing for it, the rest of the
 // cloud filling the cells no cluster holds (on OSD's learn split with only the

@@ -106,6 +106,21 @@ TEST_CASE("convex split: the bundled Olaf and Horn standing stay whole; cut at t
   }
 }
 
+TEST_CASE("convex split: a piece that meets no other joins the piece it floats above (the bundled Bunny's head, "
+          "the Creeper lying on its side)",
+          "[clusters]") {
+  // The Bunny's head hides where it meets its body (unseen pixels and 2.5 cm lie between them); the
+  // Creeper lying on its side rests on its arm, whose join to the body is hidden too.
+  for (const char* name : {"bunny_standing", "creeper_lying_x"}) {
+    INFO(name);
+    const std::string file = test::source_path(std::string("data/samples/objects/") + name + ".pcd");
+    const test::Run whole = test::run_file(file, {"cluster.method=convex"});
+    REQUIRE(whole.result.objects.size() == 1);
+    CHECK(test::best_iou_per_label(whole.loaded.cloud.labels, whole.result.objects, 2).at(2) >= 0.9);
+    CHECK(test::run_file(file, {"cluster.method=convex", "cluster.hang_lift_m=0"}).result.objects.size() >= 2);
+  }
+}
+
 TEST_CASE("an object split by an occluder gives two segments, as OSD labels it, with every method", "[clusters]") {
   // A cylinder lying across the view behind a tall box: the box hides the cylinder's middle, and its
   // two visible ends are two objects (OSD labels the visible parts of an occluded object apart).
