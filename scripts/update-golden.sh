@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Regenerates tests/golden/<method>/<set>/<sample>.json: geograsp-cli's output
 # for every bundled sample (timings off), for the paper's method and for the
-# default (completed), each named explicitly (grasp.method=paper is the paper's
-# method end to end, its segmentation included). Legitimate only for an intended change of a method or its output,
+# default (completed), each with the settings tests/golden/methods.txt names (the
+# paper's: its segmentation too). Legitimate only for an intended change of a method or its output,
 # explained in the commit that carries the new files.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -15,10 +15,11 @@ for method in paper completed; do
     mkdir -p "tests/golden/$method/$set"
     for f in data/samples/$set/*.pcd; do
       config=$(awk -v f="$f" '$1 == f { print "-c " $2 }' tests/golden/configs.txt)
-      echo "$method $f${config:+ $config}"  # no trailing blank: xargs -L would join lines
+      sets=$(awk -v m="$method" '$1 == m { for (i = 2; i <= NF; ++i) printf " --set %s", $i }' tests/golden/methods.txt)
+      echo "$method $f${config:+ $config}$sets"  # no trailing blank: xargs -L would join lines
     done
   done
 done | xargs -P "$(nproc)" -L 1 bash -c 'method=$0; f=$1; shift; set=$(basename "$(dirname "$f")"); name=$(basename "$f" .pcd);
-  '"$cli"' grasp "$f" "$@" --truth auto --set grasp.method=$method --set output.timings=false -q \
+  '"$cli"' grasp "$f" "$@" --truth auto --set output.timings=false -q \
     -o "tests/golden/$method/$set/$name.json" || [ $? -eq 3 ]'
 echo "golden files: $(find tests/golden -name '*.json' | wc -l)"

@@ -48,7 +48,7 @@ def test_same_document_as_the_cli(osd33_result):
 
 def test_objects_and_grasps_are_the_documents_numbers(osd33_result):
     doc = osd33_result.to_dict()
-    assert len(osd33_result.objects) == len(doc["objects"]) == 7
+    assert len(osd33_result.objects) == len(doc["objects"]) == 8  # its 8 labelled objects (the two that touch split)
     with_grasp = 0
     for o, d in zip(osd33_result.objects, doc["objects"]):
         assert o.status == d["status"]
@@ -71,7 +71,7 @@ def test_objects_and_grasps_are_the_documents_numbers(osd33_result):
                           [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
             np.testing.assert_allclose(R, T[:3, :3], atol=1e-5)
             assert set(g.arm) == {"pregrasp", "grasp", "lift"}
-    assert with_grasp == 6
+    assert with_grasp == 7  # the bowl is too wide for the Allegro
     assert osd33_result.labels.shape == (480, 640)
     assert set(np.unique(osd33_result.labels)) == {0, 1} | {2 + o.id for o in osd33_result.objects}
 

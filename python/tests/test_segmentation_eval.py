@@ -117,12 +117,13 @@ def test_a_configuration_file_reaches_the_method(tmp_path, capsys, monkeypatch):
     assert seg.main() == 0
     default = json.load(open(out))["total"]
     monkeypatch.setattr("sys.argv", ["segmentation_eval.py", str(tmp_path), "--json", str(out),
-                                     "-c", os.path.join(ROOT, "config", "clutter.json")])
+                                     "-c", os.path.join(ROOT, "config", "paper.json")])
     assert seg.main() == 0
-    clutter = json.load(open(out))["total"]
-    # osd_learn20's stacked boxes and osd_learn40's flat things: all found with config/clutter.json.
-    assert clutter["matched"] == clutter["objects"] == default["objects"]
-    assert default["matched"] < clutter["matched"]
+    paper = json.load(open(out))["total"]
+    # osd_learn20's stacked boxes and osd_learn40's flat things: all found by the default, not by the
+    # paper's segmentation (config/paper.json).
+    assert default["matched"] == default["objects"] == paper["objects"]
+    assert paper["matched"] < default["matched"]
     monkeypatch.setattr("sys.argv", ["segmentation_eval.py", str(tmp_path), "-c", str(tmp_path / "none.json")])
     assert seg.main() == 2
     assert "none.json" in capsys.readouterr().err

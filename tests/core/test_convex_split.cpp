@@ -174,6 +174,7 @@ TEST_CASE("convex split: an unorganized cloud is projected onto an image grid an
   const Cloud flat = test::without_grid(organized);
   Settings s;
   s.grasp.method = "paper";
+  apply_override(s, "cluster.method=euclidean");
   const SceneResult euclid = compute_grasps(flat, CameraFrame{}, s);
   CHECK(euclid.objects.size() == 1);
   apply_override(s, "cluster.method=convex");

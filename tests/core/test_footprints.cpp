@@ -57,7 +57,7 @@ std::vector<std::uint32_t> both(std::vector<std::uint32_t> a, const std::vector<
 
 std::size_t objects_in(const std::string& sample, const std::string& join_gap, const std::string& join_lift = "0.01") {
   return test::run_file(test::source_path("data/samples/objects/" + sample),
-                        {"grasp.method=completed", "cluster.join_gap_m=" + join_gap, "cluster.join_lift_m=" + join_lift})
+                        {"grasp.method=completed", "cluster.method=euclidean", "cluster.join_gap_m=" + join_gap, "cluster.join_lift_m=" + join_lift})
       .result.objects.size();
 }
 
@@ -133,7 +133,7 @@ TEST_CASE("join_by_shadows: a part held over another, the surface between them h
 
 TEST_CASE("join_by_shadows on shipped data: a Creeper lying and a Bunny standing are one object each", "[clusters]") {
   // Only grasp.method = completed joins: the paper's method keeps the paper's clusters.
-  CHECK(test::run_file(test::source_path("data/samples/objects/creeper_lying_x.pcd"), {"grasp.method=paper"})
+  CHECK(test::run_file(test::source_path("data/samples/objects/creeper_lying_x.pcd"), {"grasp.method=paper", "cluster.method=euclidean"})
             .result.objects.size() == 2);
   // Euclidean clusters cut both: the Creeper's legs beyond its body, the Bunny's ear behind its head.
   CHECK(objects_in("creeper_lying_x.pcd", "0") == 2);
@@ -167,22 +167,23 @@ TEST_CASE("join_by_shadows on shipped data: a box resting on a flat object stays
   }
 }
 
-TEST_CASE("config/clutter.json: every labelled object of the shipped OSD scenes is found", "[clusters]") {
+TEST_CASE("the default segmentation finds every labelled object of the shipped OSD scenes", "[clusters]") {
   // Touching and stacked objects (osd_learn20's boxes, osd_learn33's mugs) and flat things 4-11 mm tall
-  // lying on the table (osd_learn40's), which the default's 1 cm table threshold takes for table.
-  std::size_t matched = 0, total = 0, matched_default = 0;
+  // lying on the table (osd_learn40's), which the paper's 1 cm table threshold takes for table.
+  std::size_t matched = 0, total = 0, matched_paper = 0;
   for (const char* name : {"osd_learn0.pcd", "osd_learn19.pcd", "osd_learn20.pcd", "osd_learn28.pcd",
                            "osd_learn33.pcd", "osd_learn40.pcd"}) {
     INFO(name);
-    const auto best = best_iou_per_label(test::run_file(test::sample(name), {}, "config/clutter.json"));
+    const auto best = best_iou_per_label(test::run_file(test::sample(name)));
     for (const auto& [label, iou] : best) {
       INFO("OSD object " << label << ", IoU " << iou);
       CHECK(iou >= 0.5);
       matched += iou >= 0.5, ++total;
     }
-    for (const auto& [label, iou] : best_iou_per_label(test::run_file(test::sample(name)))) matched_default += iou >= 0.5;
+    for (const auto& [label, iou] : best_iou_per_label(test::run_file(test::sample(name), {}, "config/paper.json")))
+      matched_paper += iou >= 0.5;
   }
   CHECK(total == 22);
   CHECK(matched == total);
-  CHECK(matched_default < matched);  // the default merges osd_learn20's boxes, among others
+  CHECK(matched_paper < matched);  // the paper's Euclidean clusters merge osd_learn20's boxes, among others
 }

@@ -50,10 +50,11 @@ TEST_CASE("shipped configurations are valid", "[config]") {
     CHECK_NOTHROW(apply_config_file(s, test::source_path(f)));
     CHECK(s.input.frame == "zup");
   }
-  Settings clutter;
-  CHECK_NOTHROW(apply_config_file(clutter, test::source_path("config/clutter.json")));
-  CHECK(clutter.cluster.method == "convex");
-  CHECK(clutter.table.distance_threshold_m == 0.006);
+  Settings paper;
+  CHECK_NOTHROW(apply_config_file(paper, test::source_path("config/paper.json")));
+  CHECK(paper.grasp.method == "paper");
+  CHECK(paper.cluster.method == "euclidean");
+  CHECK(paper.table.distance_threshold_m == 0.01);
 }
 
 TEST_CASE("overrides parse JSON values", "[config]") {

@@ -54,9 +54,20 @@ std::vector<std::string> compare(const json& golden, const json& now) {
   return diffs;
 }
 
-// A golden set's method, named explicitly (grasp.method=paper is the paper's method end to end, its
-// segmentation included).
-std::vector<std::string> method_settings(const std::string& method) { return {"grasp.method=" + method}; }
+// A golden set's settings (tests/golden/methods.txt, which scripts/update-golden.sh reads too): each
+// method named explicitly, the paper's with its segmentation.
+std::vector<std::string> method_settings(const std::string& method) {
+  std::ifstream in(test::source_path("tests/golden/methods.txt"));
+  std::string line, name, setting;
+  while (std::getline(in, line)) {
+    std::istringstream s(line);
+    if (line.empty() || line[0] == '#' || !(s >> name) || name != method) continue;
+    std::vector<std::string> out;
+    while (s >> setting) out.push_back(setting);
+    return out;
+  }
+  return {"no settings for " + method + " in tests/golden/methods.txt"};  // refused by apply_override
+}
 
 std::vector<std::string> golden_files() {
   std::vector<std::string> out;

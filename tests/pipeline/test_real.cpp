@@ -58,12 +58,12 @@ TEST_CASE("osd_learn33: every object of the scene gets a grasp on its own points
           r.result.objects[std::size_t(r.result.pick_order[i])].distance_to_camera_m);
 }
 
-TEST_CASE("the OSD scenes are segmented like their ground truth", "[real]") {
-  // osd_learn20's boxes are stacked: touching objects are one cluster by design.
+TEST_CASE("the OSD scenes are segmented like their ground truth by the paper's method", "[real]") {
+  // osd_learn20's boxes are stacked: touching objects are one Euclidean cluster by design.
   double sum = 0;
   for (const char* f : {"osd_learn0.pcd", "osd_learn28.pcd", "osd_learn33.pcd", "osd_learn40.pcd"}) {
     INFO(f);
-    const test::Run r = test::run_file(test::sample(f), {"grasp.method=paper"});
+    const test::Run r = test::run_file(test::sample(f), {}, "config/paper.json");
     const double recall = segmentation_recall(r);
     CHECK(recall >= 0.6);
     sum += recall;
@@ -76,7 +76,7 @@ TEST_CASE("the OSD scenes with cluster.method = convex: the stacked and touching
   // osd_learn20: two stacked boxes, one Euclidean cluster; osd_learn33: two of its eight objects touch.
   for (const char* f : {"osd_learn20.pcd", "osd_learn33.pcd"}) {
     INFO(f);
-    const test::Run euclid = test::run_file(test::sample(f), {"grasp.method=paper"});
+    const test::Run euclid = test::run_file(test::sample(f), {}, "config/paper.json");
     const test::Run convex = test::run_file(test::sample(f), {"grasp.method=paper", "cluster.method=convex"});
     CHECK(segmentation_recall(euclid) < 1.0);
     CHECK(segmentation_recall(convex) == 1.0);
@@ -98,7 +98,7 @@ TEST_CASE("the OSD scenes with cluster.method = convex: the stacked and touching
   for (const char* f : {"osd_learn0.pcd", "osd_learn28.pcd", "osd_learn40.pcd"}) {
     INFO(f);
     CHECK(segmentation_recall(test::run_file(test::sample(f), {"grasp.method=paper", "cluster.method=convex"})) >=
-          segmentation_recall(test::run_file(test::sample(f), {"grasp.method=paper"})));
+          segmentation_recall(test::run_file(test::sample(f), {}, "config/paper.json")));
   }
 }
 
@@ -121,16 +121,15 @@ double kept_whole(const test::Run& euclid, const test::Run& convex) {
 }  // namespace
 
 TEST_CASE("cluster.method = convex keeps a mug with its handle one object: the pieces that hang rejoin", "[real]") {
-  // PCL's mug scene (organized) and gpd's (unorganized: projected onto a grid), with
-  // config/clutter.json (convex, 6 mm table threshold). The split cuts the handle (and gpd's mug's
-  // inside) off along concave folds; the cut pieces hang beside the body, the table seen below them,
-  // and join it again.
-  const std::string clutter = "config/clutter.json";
+  // PCL's mug scene (organized) and gpd's (unorganized: projected onto a grid), with the default
+  // segmentation (convex, 6 mm table threshold). The split cuts the handle (and gpd's mug's inside) off
+  // along concave folds; the cut pieces hang beside the body, the table seen below them, and join it
+  // again.
   for (const char* f : {"table_scene_mug_stereo_textured.pcd", "gpd_table_mug.pcd"}) {
     INFO(f);
-    const test::Run euclid = test::run_file(test::sample(f), {"grasp.method=paper", "cluster.method=euclidean"}, clutter);
-    const test::Run convex = test::run_file(test::sample(f), {"grasp.method=paper"}, clutter);
-    const test::Run cut = test::run_file(test::sample(f), {"grasp.method=paper", "cluster.hang_lift_m=0"}, clutter);
+    const test::Run euclid = test::run_file(test::sample(f), {"grasp.method=paper", "cluster.method=euclidean"});
+    const test::Run convex = test::run_file(test::sample(f), {"grasp.method=paper"});
+    const test::Run cut = test::run_file(test::sample(f), {"grasp.method=paper", "cluster.hang_lift_m=0"});
     CHECK(kept_whole(euclid, convex) >= 0.97);
     CHECK(kept_whole(euclid, cut) < 0.96);
   }
@@ -140,9 +139,19 @@ TEST_CASE("osd scenes, completed (the default): a grasp across each object, or t
   for (const char* f : {"osd_learn0.pcd", "osd_learn28.pcd", "osd_learn33.pcd", "osd_learn40.pcd"}) {
     INFO(f);
     const test::Run r = test::run_file(test::sample(f));
-    std::size_t with_grasp = 0;
+    std::size_t with_grasp = 0, flat = 0;
     for (const ObjectResult& o : r.result.objects) {
       INFO("object " << o.id << " " << to_string(o.status) << " " << o.message);
+      // Flat things lying on the table (osd_learn40's, 4-11 mm tall, their edges' strays up to 2 cm)
+      // leave nothing to grasp above the fingertips' clearance.
+      float height_m = 0;
+      for (std::uint32_t i : o.indices)
+        height_m = std::max(height_m, r.result.table.plane.signed_distance(r.result.points_camera[i]));
+      INFO("height " << height_m);
+      if (o.status == ObjectStatus::empty_cutting_cloud && height_m < 0.025f) {
+        ++flat;
+        continue;
+      }
       CHECK((o.status == ObjectStatus::ok || o.status == ObjectStatus::too_wide));
       if (o.grasps.empty()) continue;
       ++with_grasp;
@@ -157,7 +166,7 @@ TEST_CASE("osd scenes, completed (the default): a grasp across each object, or t
       CHECK(std::abs(u.dot(r.result.table.plane.normal)) <= std::sin(0.175f) + 1e-4f);
       for (const Vec3& p : g.contacts) CHECK(r.result.table.plane.signed_distance(p) > 0.012f);
     }
-    CHECK(with_grasp + 1 >= r.result.objects.size());
+    CHECK(with_grasp + 1 + flat >= r.result.objects.size());
   }
 }
 

@@ -39,7 +39,7 @@ struct CropSettings {
 /// Stage 2: table plane by RANSAC.
 struct TableSettings {
   bool enabled = true;
-  double distance_threshold_m = 0.01;
+  double distance_threshold_m = 0.006;
   std::int64_t max_iterations = 1000;
   double probability = 0.999;
   std::int64_t sample_points = 20000;  ///< points that score each hypothesis
@@ -53,7 +53,7 @@ struct TableSettings {
 
 /// Stage 3: Euclidean cluster extraction.
 struct ClusterSettings {
-  std::string method = "euclidean";  ///< euclidean (the paper's), convex (split along concave boundaries), lccp (PCL)
+  std::string method = "convex";  ///< convex (split along concave boundaries), euclidean (the paper's), lccp (PCL)
   double tolerance_m = 0.01;
   std::int64_t min_points = 200;
   std::int64_t max_points = 1'000'000;
