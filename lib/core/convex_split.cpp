@@ -59,8 +59,8 @@ std::size_t most_frequent(std::vector<std::size_t> v) {
 // (normal.y < -0.3 in the camera frame, y down); otherwise nothing joins.
 void rejoin_unsupported(const std::vector<Vec3>& pts, std::uint32_t width, std::uint32_t height,
                         const std::vector<std::int32_t>& owner, DisjointSets& sets,
-                        const std::vector<std::vector<std::uint32_t>>& clusters, const std::vector<Vec3>& normal,
-                        const Support& support, const ClusterSettings& s) {
+                        const std::vector<std::vector<std::uint32_t>>& clusters, const std::vector<std::int32_t>& loc,
+                        const std::vector<Vec3>& normal, const Support& support, const ClusterSettings& s) {
   if (!(support.table.normal.y() < -0.3f)) return;
   const int H = int(height);
   const float tol = float(s.tolerance_m), cos_face = float(std::cos(s.top_face_rad));
@@ -103,7 +103,7 @@ void rejoin_unsupported(const std::vector<Vec3>& pts, std::uint32_t width, std::
         for (std::uint32_t i : members[k]) {
           if (support.table.signed_distance(pts[i]) < high[k] - tol) continue;
           ++band;
-          face += normal[i].dot(support.table.normal) >= cos_face;
+          face += normal[std::size_t(loc[i])].dot(support.table.normal) >= cos_face;
         }
         return double(face) >= s.top_face_share * double(band);
       };
@@ -189,20 +189,26 @@ std::vector<std::vector<std::uint32_t>> split_concave(const std::vector<Vec3>& p
   for (std::size_t c = 0; c < clusters.size(); ++c)
     for (std::uint32_t i : clusters[c]) owner[i] = std::int32_t(c);
   auto same = [&](std::uint32_t i, int du, int dv) { return same_cluster(owner, width, height, i, du, dv); };
+  // The clusters' pixels numbered 0..m-1 (loc): per-pixel values are stored for them only.
+  std::vector<std::int32_t> loc(n, kNone);
+  std::int32_t m = 0;
+  for (const auto& c : clusters)
+    for (std::uint32_t i : c) loc[i] = m++;
+  const auto at = [&](std::int64_t i) { return std::size_t(loc[std::size_t(i)]); };
 
   // Normals: central differences across one pixel, averaged over a window.
   const int h = 1, r = int(s.normal_window_px) / 2;
-  std::vector<Vec3> raw(n, Vec3::Zero()), normal(n, Vec3::Zero());
+  std::vector<Vec3> raw(std::size_t(m), Vec3::Zero()), normal(std::size_t(m), Vec3::Zero());
   for (const auto& c : clusters)
     for (std::uint32_t i : c) {
       const std::int64_t a = same(i, h, 0), b = same(i, -h, 0), d = same(i, 0, h), e = same(i, 0, -h);
       const Vec3 dx = (a >= 0 ? pts[std::size_t(a)] : pts[i]) - (b >= 0 ? pts[std::size_t(b)] : pts[i]);
       const Vec3 dy = (d >= 0 ? pts[std::size_t(d)] : pts[i]) - (e >= 0 ? pts[std::size_t(e)] : pts[i]);
       if ((a < 0 && b < 0) || (d < 0 && e < 0)) continue;
-      Vec3 m = dx.cross(dy);
-      if (!(m.squaredNorm() > 0)) continue;
-      m.normalize();
-      raw[i] = m.dot(pts[i]) > 0 ? Vec3(-m) : m;  // towards the camera
+      Vec3 across = dx.cross(dy);
+      if (!(across.squaredNorm() > 0)) continue;
+      across.normalize();
+      raw[at(i)] = across.dot(pts[i]) > 0 ? Vec3(-across) : across;  // towards the camera
     }
   for (const auto& c : clusters)
     for (std::uint32_t i : c) {
@@ -210,9 +216,9 @@ std::vector<std::vector<std::uint32_t>> split_concave(const std::vector<Vec3>& p
       for (int dv = -r; dv <= r; ++dv)
         for (int du = -r; du <= r; ++du) {
           const std::int64_t j = same(i, du, dv);
-          if (j >= 0) sum += raw[std::size_t(j)];
+          if (j >= 0) sum += raw[at(j)];
         }
-      if (sum.squaredNorm() > 0) normal[i] = sum.normalized();
+      if (sum.squaredNorm() > 0) normal[at(i)] = sum.normalized();
     }
 
   // Boundary pixels: the normals k pixels before and after turn towards each other by more than the tolerance.
@@ -224,7 +230,7 @@ std::vector<std::vector<std::uint32_t>> split_concave(const std::vector<Vec3>& p
       for (const auto& dir : kAcross) {
         const std::int64_t a = same(i, -k * dir[0], -k * dir[1]), b = same(i, k * dir[0], k * dir[1]);
         if (a < 0 || b < 0) continue;
-        const Vec3 &na = normal[std::size_t(a)], &nb = normal[std::size_t(b)];
+        const Vec3 &na = normal[at(a)], &nb = normal[at(b)];
         if (na.isZero() || nb.isZero() || na.dot(nb) >= cos_max) continue;
         if ((na - nb).dot(pts[std::size_t(a)] - pts[std::size_t(b)]) < 0) {
           boundary[i] = 1;
@@ -268,8 +274,10 @@ std::vector<std::vector<std::uint32_t>> split_concave(const std::vector<Vec3>& p
   }
   // Small regions join the neighbour they touch most (same cluster, depth-continuous), smallest first.
   const std::size_t min_points = std::size_t(std::max<std::int64_t>(1, s.min_points));
+  std::vector<std::uint32_t> size(n, 0);  // by root
   for (int pass = 0; pass < 3; ++pass) {
-    std::vector<std::uint32_t> size(n, 0);
+    for (const auto& c : clusters)
+      for (std::uint32_t i : c) size[sets.find(i)] = 0;
     for (const auto& c : clusters)
       for (std::uint32_t i : c) ++size[sets.find(i)];
     std::vector<std::pair<std::uint32_t, std::uint32_t>> contacts;  // (small region, neighbour region)
@@ -303,15 +311,13 @@ std::vector<std::vector<std::uint32_t>> split_concave(const std::vector<Vec3>& p
     }
   }
 
-  if (support) rejoin_unsupported(pts, width, height, owner, sets, clusters, normal, *support, s);
+  if (support) rejoin_unsupported(pts, width, height, owner, sets, clusters, loc, normal, *support, s);
 
   // Regions as clusters, sizes as euclidean_clusters', largest first, ties by first index.
   std::vector<std::vector<std::uint32_t>> out;
   std::vector<std::int64_t> slot(n, -1);
-  std::vector<std::uint32_t> all;
-  for (const auto& c : clusters) all.insert(all.end(), c.begin(), c.end());
-  std::sort(all.begin(), all.end());
-  for (std::uint32_t i : all) {
+  for (std::uint32_t i = 0; i < n; ++i) {  // the clusters' pixels in ascending order
+    if (owner[i] == kNone) continue;
     const std::uint32_t root = sets.find(i);
     if (slot[root] < 0) slot[root] = std::int64_t(out.size()), out.emplace_back();
     out[std::size_t(slot[root])].push_back(i);
