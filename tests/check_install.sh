@@ -94,7 +94,15 @@ PY
 import json, sys, geograsp
 s = geograsp.Settings(); s["output.timings"] = False
 doc = geograsp.compute_grasps(geograsp.read_cloud(sys.argv[1]), settings=s).to_dict()
-assert doc["objects"] == json.load(open(sys.argv[2]))["objects"], "the objects differ from the CLI document"
+def same(a, b):  # numbers within 1e-5: the CLI may be another build (the sanitizers'), rounding a last digit apart
+    if isinstance(a, dict):
+        return isinstance(b, dict) and a.keys() == b.keys() and all(same(a[k], b[k]) for k in a)
+    if isinstance(a, list):
+        return isinstance(b, list) and len(a) == len(b) and all(same(x, y) for x, y in zip(a, b))
+    if isinstance(a, float) or isinstance(b, float):
+        return isinstance(a, (int, float)) and isinstance(b, (int, float)) and abs(a - b) <= 1e-5
+    return a == b
+assert same(doc["objects"], json.load(open(sys.argv[2]))["objects"]), "the objects differ from the CLI document"
 print(sys.argv[3] + ": geograsp", geograsp.__version__, "from", geograsp.__file__.rsplit("/", 2)[0],
       "gives the CLI grasps:", len(doc["objects"]), "objects")
 PY
