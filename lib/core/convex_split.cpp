@@ -7,6 +7,7 @@
 
 #include "core/clusters.hpp"
 #include "kernels/disjoint_sets.hpp"
+#include "kernels/parallel.hpp"
 
 namespace geograsp {
 
@@ -59,122 +60,122 @@ std::size_t most_frequent(std::vector<std::size_t> v) {
 // (normal.y < -0.3 in the camera frame, y down); otherwise nothing joins.
 void rejoin_unsupported(const std::vector<Vec3>& pts, std::uint32_t width, std::uint32_t height,
                         const std::vector<std::int32_t>& owner, DisjointSets& sets,
-                        const std::vector<std::vector<std::uint32_t>>& clusters, const std::vector<std::int32_t>& loc,
-                        const std::vector<Vec3>& normal, const Support& support, const ClusterSettings& s) {
+                        const std::vector<std::uint32_t>& cluster, const std::vector<std::int32_t>& loc,
+                        const std::vector<Vec3>& normal, const Support& support, const ClusterSettings& s,
+                        std::vector<std::int64_t>& slot, std::vector<std::uint32_t>& piece_of) {
   if (!(support.table.normal.y() < -0.3f)) return;
   const int H = int(height);
   const float tol = float(s.tolerance_m), cos_face = float(std::cos(s.top_face_rad));
-  std::vector<std::int64_t> slot(pts.size(), -1);
-  std::vector<std::uint32_t> piece_of(pts.size(), 0);  // a pixel's piece (this pass, this cluster)
-  for (const auto& cluster : clusters)
-    for (int pass = 0; pass < 3; ++pass) {
-      // The cluster's pieces, each with its pixels in raster order (clusters are ascending), and its
-      // lowest and highest points; a cluster the split left whole has nothing to join.
-      std::vector<std::uint32_t> roots;
-      std::vector<std::vector<std::uint32_t>> members;
-      for (std::uint32_t i : cluster) {
-        const std::uint32_t root = sets.find(i);
-        if (slot[root] < 0 || slot[root] >= std::int64_t(roots.size()) || roots[std::size_t(slot[root])] != root)
-          slot[root] = std::int64_t(roots.size()), roots.push_back(root), members.emplace_back();
-        piece_of[i] = std::uint32_t(slot[root]);
-        members[std::size_t(slot[root])].push_back(i);
-      }
-      if (roots.size() < 2) break;
-      const std::int32_t id = owner[cluster[0]];
-      const auto piece = [&](std::size_t i) { return std::size_t(piece_of[i]); };
-      std::vector<float> low(roots.size()), high(roots.size());
-      for (std::size_t k = 0; k < roots.size(); ++k) {
-        std::vector<float> h;
-        h.reserve(members[k].size());
-        for (std::uint32_t i : members[k]) h.push_back(support.table.signed_distance(pts[i]));
-        const std::size_t a = h.size() / 50, b = h.size() - 1 - h.size() / 50;
-        std::nth_element(h.begin(), h.begin() + std::ptrdiff_t(a), h.end());
-        low[k] = h[a];
-        std::nth_element(h.begin(), h.begin() + std::ptrdiff_t(b), h.end());
-        high[k] = h[b];
-      }
-      std::vector<Vec3> centroid(roots.size(), Vec3::Zero());
-      for (std::size_t k = 0; k < roots.size(); ++k) {
-        for (std::uint32_t i : members[k]) centroid[k] += pts[i];
-        centroid[k] /= float(members[k].size());
-      }
-      const auto top_is_face = [&](std::size_t k) {
-        std::size_t band = 0, face = 0;
-        for (std::uint32_t i : members[k]) {
-          if (support.table.signed_distance(pts[i]) < high[k] - tol) continue;
-          ++band;
-          face += normal[std::size_t(loc[i])].dot(support.table.normal) >= cos_face;
-        }
-        return double(face) >= s.top_face_share * double(band);
-      };
-      std::vector<std::array<std::size_t, 3>> joins;  // (size, piece, the piece it joins)
-      for (std::size_t k = 0; k < roots.size(); ++k) {
-        const auto& px = members[k];
-        std::vector<std::size_t> rests_on, hangs_from;  // one entry per contact
-        const auto contact = [&](std::size_t other) {
-          if (std::int64_t(members[other].size()) < s.min_points) return;  // a stray the output drops
-          if (double(low[k]) >= double(high[other]) - s.tolerance_m)
-            rests_on.push_back(other);
-          else if (double(low[k]) >= double(low[other]) + s.hang_lift_m)
-            hangs_from.push_back(other);
-        };
-        bool touches = false;
-        for (std::uint32_t i : px)
-          for (const auto& dir : kFourNeighbours) {
-            const std::int64_t j = same_cluster(owner, width, height, i, dir[0], dir[1]);
-            if (j < 0 || piece(std::size_t(j)) == k) continue;
-            touches = true;
-            contact(piece(std::size_t(j)));
-          }
-        // A piece that meets none (what holds it is hidden behind it: a bunny's head in front of
-        // its body) may hang from the nearest piece (centroids) it floats above.
-        if (!touches && rests_on.empty() && hangs_from.empty()) {
-          double best = std::numeric_limits<double>::max();
-          for (std::size_t q = 0; q < roots.size(); ++q) {
-            if (q == k || std::int64_t(members[q].size()) < s.min_points ||
-                !(double(low[k]) >= double(low[q]) + s.hang_lift_m))
-              continue;
-            const double d = (centroid[k] - centroid[q]).squaredNorm();
-            if (d < best) best = d, hangs_from.assign(1, q);
-          }
-        }
-        if (!rests_on.empty()) {
-          const std::size_t under = most_frequent(rests_on);
-          if (!top_is_face(under)) joins.push_back({px.size(), k, under});
-          continue;
-        }
-        if (hangs_from.empty()) continue;
-        // Each column's lowest pixel, and what the view meets below it.
-        std::uint32_t u_lo = width, u_hi = 0;  // the piece's columns (not the image's: no allocation per piece)
-        for (std::uint32_t i : px) u_lo = std::min(u_lo, i % width), u_hi = std::max(u_hi, i % width);
-        std::vector<std::int64_t> bottom(std::size_t(u_hi - u_lo) + 1, -1);
-        for (std::uint32_t i : px) {
-          std::int64_t& b = bottom[i % width - u_lo];
-          b = std::max(b, std::int64_t(i));
-        }
-        std::size_t open = 0, seen = 0;
-        for (std::int64_t b : bottom) {
-          if (b < 0) continue;
-          const Vec3& pb = pts[std::size_t(b)];
-          const int u = int(std::size_t(b) % width), v = int(std::size_t(b) / width);
-          for (int step = 1; step <= 3 && v + step < H; ++step) {
-            const std::size_t j = std::size_t(v + step) * width + std::size_t(u);
-            const Vec3& pj = pts[j];
-            if (!is_finite(pj) || (owner[j] == id && piece(j) == k)) continue;
-            ++seen;
-            // Open: the table, or for a piece that meets none its own object's farther surface.
-            open +=
-                !(pj.norm() < pb.norm() - tol) &&
-                ((!touches && owner[j] == id) || double(support.table.signed_distance(pj)) < support.table_threshold_m);
-            break;
-          }
-        }
-        if (open >= 3 && 4 * open >= seen) joins.push_back({px.size(), k, most_frequent(hangs_from)});
-      }
-      if (joins.empty()) break;
-      std::sort(joins.begin(), joins.end());  // smallest first
-      for (const auto& [size, k, into] : joins) sets.unite(sets.find(roots[k]), sets.find(roots[into]));
+  // slot: a piece's root -> its index; piece_of: a pixel's piece (this pass); both image-sized, shared
+  // by the clusters, each writing its own pixels.
+  for (int pass = 0; pass < 3; ++pass) {
+    // The cluster's pieces, each with its pixels in raster order (clusters are ascending), and its
+    // lowest and highest points; a cluster the split left whole has nothing to join.
+    std::vector<std::uint32_t> roots;
+    std::vector<std::vector<std::uint32_t>> members;
+    for (std::uint32_t i : cluster) {
+      const std::uint32_t root = sets.find(i);
+      if (slot[root] < 0 || slot[root] >= std::int64_t(roots.size()) || roots[std::size_t(slot[root])] != root)
+        slot[root] = std::int64_t(roots.size()), roots.push_back(root), members.emplace_back();
+      piece_of[i] = std::uint32_t(slot[root]);
+      members[std::size_t(slot[root])].push_back(i);
     }
+    if (roots.size() < 2) break;
+    const std::int32_t id = owner[cluster[0]];
+    const auto piece = [&](std::size_t i) { return std::size_t(piece_of[i]); };
+    std::vector<float> low(roots.size()), high(roots.size());
+    for (std::size_t k = 0; k < roots.size(); ++k) {
+      std::vector<float> h;
+      h.reserve(members[k].size());
+      for (std::uint32_t i : members[k]) h.push_back(support.table.signed_distance(pts[i]));
+      const std::size_t a = h.size() / 50, b = h.size() - 1 - h.size() / 50;
+      std::nth_element(h.begin(), h.begin() + std::ptrdiff_t(a), h.end());
+      low[k] = h[a];
+      std::nth_element(h.begin(), h.begin() + std::ptrdiff_t(b), h.end());
+      high[k] = h[b];
+    }
+    std::vector<Vec3> centroid(roots.size(), Vec3::Zero());
+    for (std::size_t k = 0; k < roots.size(); ++k) {
+      for (std::uint32_t i : members[k]) centroid[k] += pts[i];
+      centroid[k] /= float(members[k].size());
+    }
+    const auto top_is_face = [&](std::size_t k) {
+      std::size_t band = 0, face = 0;
+      for (std::uint32_t i : members[k]) {
+        if (support.table.signed_distance(pts[i]) < high[k] - tol) continue;
+        ++band;
+        face += normal[std::size_t(loc[i])].dot(support.table.normal) >= cos_face;
+      }
+      return double(face) >= s.top_face_share * double(band);
+    };
+    std::vector<std::array<std::size_t, 3>> joins;  // (size, piece, the piece it joins)
+    for (std::size_t k = 0; k < roots.size(); ++k) {
+      const auto& px = members[k];
+      std::vector<std::size_t> rests_on, hangs_from;  // one entry per contact
+      const auto contact = [&](std::size_t other) {
+        if (std::int64_t(members[other].size()) < s.min_points) return;  // a stray the output drops
+        if (double(low[k]) >= double(high[other]) - s.tolerance_m)
+          rests_on.push_back(other);
+        else if (double(low[k]) >= double(low[other]) + s.hang_lift_m)
+          hangs_from.push_back(other);
+      };
+      bool touches = false;
+      for (std::uint32_t i : px)
+        for (const auto& dir : kFourNeighbours) {
+          const std::int64_t j = same_cluster(owner, width, height, i, dir[0], dir[1]);
+          if (j < 0 || piece(std::size_t(j)) == k) continue;
+          touches = true;
+          contact(piece(std::size_t(j)));
+        }
+      // A piece that meets none (what holds it is hidden behind it: a bunny's head in front of
+      // its body) may hang from the nearest piece (centroids) it floats above.
+      if (!touches && rests_on.empty() && hangs_from.empty()) {
+        double best = std::numeric_limits<double>::max();
+        for (std::size_t q = 0; q < roots.size(); ++q) {
+          if (q == k || std::int64_t(members[q].size()) < s.min_points ||
+              !(double(low[k]) >= double(low[q]) + s.hang_lift_m))
+            continue;
+          const double d = (centroid[k] - centroid[q]).squaredNorm();
+          if (d < best) best = d, hangs_from.assign(1, q);
+        }
+      }
+      if (!rests_on.empty()) {
+        const std::size_t under = most_frequent(rests_on);
+        if (!top_is_face(under)) joins.push_back({px.size(), k, under});
+        continue;
+      }
+      if (hangs_from.empty()) continue;
+      // Each column's lowest pixel, and what the view meets below it.
+      std::uint32_t u_lo = width, u_hi = 0;  // the piece's columns (not the image's: no allocation per piece)
+      for (std::uint32_t i : px) u_lo = std::min(u_lo, i % width), u_hi = std::max(u_hi, i % width);
+      std::vector<std::int64_t> bottom(std::size_t(u_hi - u_lo) + 1, -1);
+      for (std::uint32_t i : px) {
+        std::int64_t& b = bottom[i % width - u_lo];
+        b = std::max(b, std::int64_t(i));
+      }
+      std::size_t open = 0, seen = 0;
+      for (std::int64_t b : bottom) {
+        if (b < 0) continue;
+        const Vec3& pb = pts[std::size_t(b)];
+        const int u = int(std::size_t(b) % width), v = int(std::size_t(b) / width);
+        for (int step = 1; step <= 3 && v + step < H; ++step) {
+          const std::size_t j = std::size_t(v + step) * width + std::size_t(u);
+          const Vec3& pj = pts[j];
+          if (!is_finite(pj) || (owner[j] == id && piece(j) == k)) continue;
+          ++seen;
+          // Open: the table, or for a piece that meets none its own object's farther surface.
+          open +=
+              !(pj.norm() < pb.norm() - tol) &&
+              ((!touches && owner[j] == id) || double(support.table.signed_distance(pj)) < support.table_threshold_m);
+          break;
+        }
+      }
+      if (open >= 3 && 4 * open >= seen) joins.push_back({px.size(), k, most_frequent(hangs_from)});
+    }
+    if (joins.empty()) break;
+    std::sort(joins.begin(), joins.end());  // smallest first
+    for (const auto& [size, k, into] : joins) sets.unite(sets.find(roots[k]), sets.find(roots[into]));
+  }
 }
 
 }  // namespace
@@ -182,7 +183,7 @@ void rejoin_unsupported(const std::vector<Vec3>& pts, std::uint32_t width, std::
 std::vector<std::vector<std::uint32_t>> split_concave(const std::vector<Vec3>& pts, std::uint32_t width,
                                                       std::uint32_t height,
                                                       const std::vector<std::vector<std::uint32_t>>& clusters,
-                                                      const ClusterSettings& s, const Support* support) {
+                                                      const ClusterSettings& s, const Support* support, int threads) {
   const std::size_t n = pts.size();
   if (height <= 1 || std::size_t(width) * height != n || clusters.empty()) return clusters;
   std::vector<std::int32_t> owner(n, kNone);
@@ -196,10 +197,23 @@ std::vector<std::vector<std::uint32_t>> split_concave(const std::vector<Vec3>& p
     for (std::uint32_t i : c) loc[i] = m++;
   const auto at = [&](std::int64_t i) { return std::size_t(loc[std::size_t(i)]); };
 
-  // Normals: central differences across one pixel, averaged over a window.
-  const int h = 1, r = int(s.normal_window_px) / 2;
+  const int h = 1, r = int(s.normal_window_px) / 2, k = int(s.normal_step_px);
+  const float cos_max = float(std::cos(s.concavity_rad)), tol2 = float(s.tolerance_m * s.tolerance_m);
+  auto joined = [&](std::uint32_t i, std::int64_t j) {
+    return j >= 0 && (pts[i] - pts[std::size_t(j)]).squaredNorm() <= tol2;
+  };
+  const std::size_t min_points = std::size_t(std::max<std::int64_t>(1, s.min_points));
   std::vector<Vec3> raw(std::size_t(m), Vec3::Zero()), normal(std::size_t(m), Vec3::Zero());
-  for (const auto& c : clusters)
+  std::vector<char> boundary(n, 0), placed(n, 0);
+  std::vector<std::uint32_t> size(n, 0);  // by root
+  std::vector<std::int64_t> slot(support ? n : 0, -1);
+  std::vector<std::uint32_t> piece_of(support ? n : 0, 0);
+  DisjointSets sets(n);
+  // Each cluster on its own (on compute.threads threads): every step reads and writes its pixels only,
+  // so the result does not depend on the order or the number of threads.
+  detail::parallel_for(clusters.size(), threads, [&](std::size_t ci) {
+    const std::vector<std::uint32_t>& c = clusters[ci];
+    // Normals: central differences across one pixel, averaged over a window.
     for (std::uint32_t i : c) {
       const std::int64_t a = same(i, h, 0), b = same(i, -h, 0), d = same(i, 0, h), e = same(i, 0, -h);
       const Vec3 dx = (a >= 0 ? pts[std::size_t(a)] : pts[i]) - (b >= 0 ? pts[std::size_t(b)] : pts[i]);
@@ -210,7 +224,6 @@ std::vector<std::vector<std::uint32_t>> split_concave(const std::vector<Vec3>& p
       across.normalize();
       raw[at(i)] = across.dot(pts[i]) > 0 ? Vec3(-across) : across;  // towards the camera
     }
-  for (const auto& c : clusters)
     for (std::uint32_t i : c) {
       Vec3 sum = Vec3::Zero();
       for (int dv = -r; dv <= r; ++dv)
@@ -221,11 +234,7 @@ std::vector<std::vector<std::uint32_t>> split_concave(const std::vector<Vec3>& p
       if (sum.squaredNorm() > 0) normal[at(i)] = sum.normalized();
     }
 
-  // Boundary pixels: the normals k pixels before and after turn towards each other by more than the tolerance.
-  const int k = int(s.normal_step_px);
-  const float cos_max = float(std::cos(s.concavity_rad));
-  std::vector<char> boundary(n, 0);
-  for (const auto& c : clusters)
+    // Boundary pixels: the normals k pixels before and after turn towards each other by more than the tolerance.
     for (std::uint32_t i : c) {
       for (const auto& dir : kAcross) {
         const std::int64_t a = same(i, -k * dir[0], -k * dir[1]), b = same(i, k * dir[0], k * dir[1]);
@@ -239,13 +248,7 @@ std::vector<std::vector<std::uint32_t>> split_concave(const std::vector<Vec3>& p
       }
     }
 
-  // Regions: 4-connected, depth-continuous pixels off the boundary.
-  const float tol2 = float(s.tolerance_m * s.tolerance_m);
-  auto joined = [&](std::uint32_t i, std::int64_t j) {
-    return j >= 0 && (pts[i] - pts[std::size_t(j)]).squaredNorm() <= tol2;
-  };
-  DisjointSets sets(n);
-  for (const auto& c : clusters)
+    // Regions: 4-connected, depth-continuous pixels off the boundary.
     for (std::uint32_t i : c) {
       if (boundary[i]) continue;
       for (const auto& dir : kForward) {
@@ -253,35 +256,28 @@ std::vector<std::vector<std::uint32_t>> split_concave(const std::vector<Vec3>& p
         if (joined(i, j) && !boundary[std::size_t(j)]) sets.unite(i, std::uint32_t(j));
       }
     }
-  // Boundary pixels join the region next to them, growing out from the regions.
-  std::vector<std::uint32_t> frontier, next;
-  std::vector<char> placed(n, 0);
-  for (const auto& c : clusters)
+    // Boundary pixels join the region next to them, growing out from the regions.
+    std::vector<std::uint32_t> frontier, next;
     for (std::uint32_t i : c)
       if (!boundary[i]) placed[i] = 1, frontier.push_back(i);
-  while (!frontier.empty()) {
-    next.clear();
-    for (std::uint32_t i : frontier)
-      for (const auto& dir : kFourNeighbours) {
-        const std::int64_t j = same(i, dir[0], dir[1]);
-        if (!joined(i, j) || placed[std::size_t(j)]) continue;
-        placed[std::size_t(j)] = 1;
-        sets.unite(sets.find(i), std::uint32_t(j));
-        next.push_back(std::uint32_t(j));
-      }
-    std::sort(next.begin(), next.end());  // the same growth whatever the order of the clusters
-    frontier.swap(next);
-  }
-  // Small regions join the neighbour they touch most (same cluster, depth-continuous), smallest first.
-  const std::size_t min_points = std::size_t(std::max<std::int64_t>(1, s.min_points));
-  std::vector<std::uint32_t> size(n, 0);  // by root
-  for (int pass = 0; pass < 3; ++pass) {
-    for (const auto& c : clusters)
+    while (!frontier.empty()) {
+      next.clear();
+      for (std::uint32_t i : frontier)
+        for (const auto& dir : kFourNeighbours) {
+          const std::int64_t j = same(i, dir[0], dir[1]);
+          if (!joined(i, j) || placed[std::size_t(j)]) continue;
+          placed[std::size_t(j)] = 1;
+          sets.unite(sets.find(i), std::uint32_t(j));
+          next.push_back(std::uint32_t(j));
+        }
+      std::sort(next.begin(), next.end());
+      frontier.swap(next);
+    }
+    // Small regions join the neighbour they touch most (same cluster, depth-continuous), smallest first.
+    for (int pass = 0; pass < 3; ++pass) {
       for (std::uint32_t i : c) size[sets.find(i)] = 0;
-    for (const auto& c : clusters)
       for (std::uint32_t i : c) ++size[sets.find(i)];
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> contacts;  // (small region, neighbour region)
-    for (const auto& c : clusters)
+      std::vector<std::pair<std::uint32_t, std::uint32_t>> contacts;  // (small region, neighbour region)
       for (std::uint32_t i : c) {
         const std::uint32_t ri = sets.find(i);
         if (size[ri] >= min_points) continue;
@@ -292,30 +288,31 @@ std::vector<std::vector<std::uint32_t>> split_concave(const std::vector<Vec3>& p
           if (rj != ri) contacts.emplace_back(ri, rj);
         }
       }
-    if (contacts.empty()) break;
-    std::sort(contacts.begin(), contacts.end());
-    // For each small region (ascending by root), the neighbour with the most contacts (ties: the larger, then the lower
-    // root).
-    for (std::size_t a = 0; a < contacts.size();) {
-      std::size_t b = a;
-      std::uint32_t best = contacts[a].second, best_count = 0;
-      while (b < contacts.size() && contacts[b].first == contacts[a].first) {
-        std::size_t e = b;
-        while (e < contacts.size() && contacts[e] == contacts[b]) ++e;
-        const std::uint32_t count = std::uint32_t(e - b), rj = contacts[b].second;
-        if (count > best_count || (count == best_count && size[rj] > size[best])) best = rj, best_count = count;
-        b = e;
+      if (contacts.empty()) break;
+      std::sort(contacts.begin(), contacts.end());
+      // For each small region (ascending by root), the neighbour with the most contacts (ties: the larger, then
+      // the lower root).
+      for (std::size_t a = 0; a < contacts.size();) {
+        std::size_t b = a;
+        std::uint32_t best = contacts[a].second, best_count = 0;
+        while (b < contacts.size() && contacts[b].first == contacts[a].first) {
+          std::size_t e = b;
+          while (e < contacts.size() && contacts[e] == contacts[b]) ++e;
+          const std::uint32_t count = std::uint32_t(e - b), rj = contacts[b].second;
+          if (count > best_count || (count == best_count && size[rj] > size[best])) best = rj, best_count = count;
+          b = e;
+        }
+        sets.unite(contacts[a].first, best);
+        a = b;
       }
-      sets.unite(contacts[a].first, best);
-      a = b;
     }
-  }
 
-  if (support) rejoin_unsupported(pts, width, height, owner, sets, clusters, loc, normal, *support, s);
+    if (support) rejoin_unsupported(pts, width, height, owner, sets, c, loc, normal, *support, s, slot, piece_of);
+  });
 
   // Regions as clusters, sizes as euclidean_clusters', largest first, ties by first index.
   std::vector<std::vector<std::uint32_t>> out;
-  std::vector<std::int64_t> slot(n, -1);
+  slot.assign(n, -1);  // a region's root -> its index in out
   for (std::uint32_t i = 0; i < n; ++i) {  // the clusters' pixels in ascending order
     if (owner[i] == kNone) continue;
     const std::uint32_t root = sets.find(i);
@@ -333,7 +330,8 @@ std::vector<std::vector<std::uint32_t>> split_concave(const std::vector<Vec3>& p
 
 std::vector<std::vector<std::uint32_t>> split_concave_projected(const std::vector<Vec3>& pts,
                                                                 const std::vector<std::vector<std::uint32_t>>& clusters,
-                                                                const ClusterSettings& s, const Support* support) {
+                                                                const ClusterSettings& s, const Support* support,
+                                                                int threads) {
   const double cell_rad = s.convex_cell_rad;
   if (clusters.empty() || !(cell_rad > 0)) return clusters;
   // The clusters' points on an image grid of cell_rad cells seen from the origin (the camera), the
@@ -400,7 +398,7 @@ std::vector<std::vector<std::uint32_t>> split_concave_projected(const std::vecto
   ClusterSettings in_cells = s;
   in_cells.min_points = std::max<std::int64_t>(1, std::llround(double(s.min_points) * double(cells) / double(count)));
   in_cells.max_points = std::numeric_limits<std::int64_t>::max();
-  const auto pieces = split_concave(grid, W, H, grid_clusters, in_cells, support);
+  const auto pieces = split_concave(grid, W, H, grid_clusters, in_cells, support, threads);
   std::vector<std::int32_t> piece_of_cell(kept.size(), -1);
   for (std::size_t k = 0; k < pieces.size(); ++k)
     for (std::uint32_t cell : pieces[k]) piece_of_cell[cell] = std::int32_t(k);

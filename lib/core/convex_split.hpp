@@ -40,12 +40,13 @@ struct Support {
 
 /// The clusters, each split along its concave boundaries (organized clouds:
 /// width x height == points.size()); largest first, ties by first index, each
-/// ascending, sizes within min_points..max_points as euclidean_clusters'.
+/// ascending, sizes within min_points..max_points as euclidean_clusters'. The clusters are split on up
+/// to `threads` threads (0: one per core), with the same result for any count.
 std::vector<std::vector<std::uint32_t>> split_concave(const std::vector<Vec3>& points, std::uint32_t width,
                                                       std::uint32_t height,
                                                       const std::vector<std::vector<std::uint32_t>>& clusters,
                                                       const ClusterSettings& settings,
-                                                      const Support* support = nullptr);
+                                                      const Support* support = nullptr, int threads = 1);
 
 /// split_concave for an unorganized cloud in the camera frame: its clusters' points projected onto an
 /// image grid of settings.convex_cell_rad cells, the nearest point of each cell standing for it; each
@@ -53,6 +54,6 @@ std::vector<std::vector<std::uint32_t>> split_concave(const std::vector<Vec3>& p
 std::vector<std::vector<std::uint32_t>> split_concave_projected(const std::vector<Vec3>& points,
                                                                 const std::vector<std::vector<std::uint32_t>>& clusters,
                                                                 const ClusterSettings& settings,
-                                                                const Support* support = nullptr);
+                                                                const Support* support = nullptr, int threads = 1);
 
 }  // namespace geograsp

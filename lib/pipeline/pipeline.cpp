@@ -369,8 +369,8 @@ SceneResult compute_grasps(const PointsView& cloud, const CameraFrame& frame, co
       support.table_threshold_m = s.table.distance_threshold_m;
       const Support* held = s.cluster.hang_lift_m > 0 ? &support : nullptr;  // 0: no rejoining
       clusters = cloud.organized()  // its grid matches its points
-                     ? split_concave(pts, cloud.width, cloud.height, clusters, s.cluster, held)
-                     : split_concave_projected(pts, clusters, s.cluster, held);
+                     ? split_concave(pts, cloud.width, cloud.height, clusters, s.cluster, held, int(s.compute.threads))
+                     : split_concave_projected(pts, clusters, s.cluster, held, int(s.compute.threads));
     }
   }
   else if (!cropped.empty())

@@ -491,8 +491,9 @@ TEST_CASE("distance sums do not depend on the order of their terms", "[stages]")
 }
 
 TEST_CASE("one thread or two: the same result", "[stages]") {
-  // osd_learn20 is one object: its outlier filter is shared between the threads.
-  for (const std::string name : {"osd_learn33.pcd", "osd_learn40.pcd", "osd_learn20.pcd"}) {
+  // milk is one object: its outlier filter is shared between the threads. The convex split runs its
+  // clusters on the threads (gpd's mug: on the grid an unorganized cloud is projected onto).
+  for (const std::string name : {"osd_learn33.pcd", "osd_learn40.pcd", "osd_learn20.pcd", "milk.pcd", "gpd_table_mug.pcd"}) {
     const test::Run one = test::run_file(test::sample(name), {"compute.threads=1", "output.timings=false"});
     const test::Run two = test::run_file(test::sample(name), {"compute.threads=2", "output.timings=false"});
     REQUIRE(one.result.objects.size() == two.result.objects.size());
