@@ -224,13 +224,20 @@ std::vector<std::vector<std::uint32_t>> split_concave(const std::vector<Vec3>& p
       across.normalize();
       raw[at(i)] = across.dot(pts[i]) > 0 ? Vec3(-across) : across;  // towards the camera
     }
+    // (The window's pixels in the order same() would visit them, through plain pointers: the hot loop.)
+    const std::int32_t* own = owner.data();
+    const std::int32_t* index = loc.data();
+    const Vec3* raw_of = raw.data();
+    const int W = int(width), Hh = int(height);
     for (std::uint32_t i : c) {
+      const int u = int(i % width), v = int(i / width), u_lo = std::max(u - r, 0), u_hi = std::min(u + r, W - 1);
+      const std::int32_t id = own[i];
       Vec3 sum = Vec3::Zero();
-      for (int dv = -r; dv <= r; ++dv)
-        for (int du = -r; du <= r; ++du) {
-          const std::int64_t j = same(i, du, dv);
-          if (j >= 0) sum += raw[at(j)];
-        }
+      for (int vv = std::max(v - r, 0); vv <= std::min(v + r, Hh - 1); ++vv) {
+        const std::size_t row = std::size_t(vv) * width;
+        for (int uu = u_lo; uu <= u_hi; ++uu)
+          if (own[row + std::size_t(uu)] == id) sum += raw_of[index[row + std::size_t(uu)]];
+      }
       if (sum.squaredNorm() > 0) normal[at(i)] = sum.normalized();
     }
 
@@ -312,7 +319,7 @@ std::vector<std::vector<std::uint32_t>> split_concave(const std::vector<Vec3>& p
 
   // Regions as clusters, sizes as euclidean_clusters', largest first, ties by first index.
   std::vector<std::vector<std::uint32_t>> out;
-  slot.assign(n, -1);  // a region's root -> its index in out
+  slot.assign(n, -1);                      // a region's root -> its index in out
   for (std::uint32_t i = 0; i < n; ++i) {  // the clusters' pixels in ascending order
     if (owner[i] == kNone) continue;
     const std::uint32_t root = sets.find(i);
