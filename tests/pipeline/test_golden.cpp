@@ -16,15 +16,24 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string config_for(const std::string& sample) {
-  std::ifstream in(test::source_path("tests/golden/configs.txt"));
-  std::string a, b, line;
+// The words after `key` on the first line of a tests/golden table (`key word...`, # comments) that
+// starts with it; none when no line does.
+std::vector<std::string> row_of(const std::string& table, const std::string& key) {
+  std::ifstream in(test::source_path("tests/golden/" + table));
+  std::string line, first, word;
   while (std::getline(in, line)) {
     std::istringstream s(line);
-    if (line.empty() || line[0] == '#' || !(s >> a >> b)) continue;
-    if (a == sample) return b;
+    if (line.empty() || line[0] == '#' || !(s >> first) || first != key) continue;
+    std::vector<std::string> out;
+    while (s >> word) out.push_back(word);
+    return out;
   }
-  return "";
+  return {};
+}
+
+std::string config_for(const std::string& sample) {
+  const std::vector<std::string> row = row_of("configs.txt", sample);
+  return row.empty() ? "" : row[0];
 }
 
 // The CLI's document for a sample, computed in process.
@@ -57,16 +66,9 @@ std::vector<std::string> compare(const json& golden, const json& now) {
 // A golden set's settings (tests/golden/methods.txt, which scripts/update-golden.sh reads too): each
 // method named explicitly, the paper's with its segmentation.
 std::vector<std::string> method_settings(const std::string& method) {
-  std::ifstream in(test::source_path("tests/golden/methods.txt"));
-  std::string line, name, setting;
-  while (std::getline(in, line)) {
-    std::istringstream s(line);
-    if (line.empty() || line[0] == '#' || !(s >> name) || name != method) continue;
-    std::vector<std::string> out;
-    while (s >> setting) out.push_back(setting);
-    return out;
-  }
-  return {"no settings for " + method + " in tests/golden/methods.txt"};  // refused by apply_override
+  const std::vector<std::string> row = row_of("methods.txt", method);
+  if (row.empty()) return {"no settings for " + method + " in tests/golden/methods.txt"};  // refused by apply_override
+  return row;
 }
 
 std::vector<std::string> golden_files() {
