@@ -6,12 +6,43 @@
 
 namespace geograsp {
 
+namespace {
+
+// Points go through the grid in runs: their coordinates copied apart, so that the divisions
+// (the cost of both building and reading the grid) run in plain loops the compiler vectorizes.
+// A packed division rounds as a single one does: the same cells as one point at a time.
+constexpr std::size_t kRun = 64;
+
+struct Run {
+  std::size_t size = 0;
+  float x[kRun], y[kRun], z[kRun];
+  float u[kRun], v[kRun];  // (x / z - u0) / cell, (y / z - v0) / cell
+};
+
+void load_run(const Vec3* p, std::size_t count, float u0, float v0, float cell, Run& r) {
+  r.size = count;
+  for (std::size_t i = 0; i < count; ++i) r.x[i] = p[i].x(), r.y[i] = p[i].y(), r.z[i] = p[i].z();
+  for (std::size_t i = 0; i < count; ++i) {
+    r.u[i] = (r.x[i] / r.z[i] - u0) / cell;
+    r.v[i] = (r.y[i] / r.z[i] - v0) / cell;
+  }
+}
+
+bool seen(const Run& r, std::size_t i) {
+  return std::isfinite(r.x[i]) && std::isfinite(r.y[i]) && std::isfinite(r.z[i]) && r.z[i] > 0.05f;
+}
+
+}  // namespace
+
 ViewDepth::ViewDepth(const std::vector<Vec3>& pts, float cell_rad) : cell_(cell_rad) {
   float u_lo = std::numeric_limits<float>::max(), v_lo = u_lo, u_hi = -u_lo, v_hi = -u_lo;
-  for (const Vec3& p : pts) {
-    if (!is_finite(p) || !(p.z() > 0.05f)) continue;
-    const float u = p.x() / p.z(), v = p.y() / p.z();
-    u_lo = std::min(u_lo, u), u_hi = std::max(u_hi, u), v_lo = std::min(v_lo, v), v_hi = std::max(v_hi, v);
+  Run r;
+  for (std::size_t b = 0; b < pts.size(); b += kRun) {
+    load_run(pts.data() + b, std::min(kRun, pts.size() - b), 0.0f, 0.0f, 1.0f, r);  // u = x / z exactly
+    for (std::size_t i = 0; i < r.size; ++i)
+      if (seen(r, i))
+        u_lo = std::min(u_lo, r.u[i]), u_hi = std::max(u_hi, r.u[i]), v_lo = std::min(v_lo, r.v[i]),
+        v_hi = std::max(v_hi, r.v[i]);
   }
   // Directions beyond +-2 (63 degrees off the axis) are no camera's: clamp the grid's size.
   u_lo = std::clamp(u_lo, -2.0f, 2.0f), v_lo = std::clamp(v_lo, -2.0f, 2.0f);
@@ -20,22 +51,31 @@ ViewDepth::ViewDepth(const std::vector<Vec3>& pts, float cell_rad) : cell_(cell_
   u0_ = u_lo, v0_ = v_lo;
   width_ = int((u_hi - u_lo) / cell_) + 1, height_ = int((v_hi - v_lo) / cell_) + 1;
   cells_.assign(std::size_t(width_) * std::size_t(height_), -1.0f);
-  for (const Vec3& p : pts) {
-    if (!is_finite(p) || !(p.z() > 0.05f)) continue;
-    // Checked as floats: a point far outside the grid does not fit an int (found by fuzzing).
-    const float fu = (p.x() / p.z() - u0_) / cell_, fv = (p.y() / p.z() - v0_) / cell_;
-    if (!(fu >= 0 && fv >= 0 && fu < float(width_) && fv < float(height_))) continue;
-    const int cu = int(fu), cv = int(fv);
-    float& z = cells_[std::size_t(cv) * std::size_t(width_) + std::size_t(cu)];
-    if (z < 0 || p.z() < z) z = p.z();
+  for (std::size_t b = 0; b < pts.size(); b += kRun) {
+    load_run(pts.data() + b, std::min(kRun, pts.size() - b), u0_, v0_, cell_, r);
+    for (std::size_t i = 0; i < r.size; ++i) {
+      // Checked as floats: a point far outside the grid does not fit an int (found by fuzzing).
+      const float fu = r.u[i], fv = r.v[i];
+      if (!seen(r, i) || !(fu >= 0 && fv >= 0 && fu < float(width_) && fv < float(height_))) continue;
+      float& z = cells_[std::size_t(int(fv)) * std::size_t(width_) + std::size_t(int(fu))];
+      // Without a branch: neighbouring points share cells, and which is nearer is a coin toss.
+      const float was = z;
+      z = was < 0 || r.z[i] < was ? r.z[i] : was;
+    }
   }
 }
 
-float ViewDepth::nearest_z(const Vec3& p) const {
-  if (cells_.empty() || !(p.z() > 0.05f)) return -1.0f;
-  const float fu = (p.x() / p.z() - u0_) / cell_, fv = (p.y() / p.z() - v0_) / cell_;
-  if (!(fu >= 0 && fv >= 0 && fu < float(width_) && fv < float(height_))) return -1.0f;
-  return cells_[std::size_t(int(fv)) * std::size_t(width_) + std::size_t(int(fu))];
+void ViewDepth::nearest_z(const Vec3* pts, std::size_t count, float* z) const {
+  Run r;
+  for (std::size_t b = 0; b < count; b += kRun) {
+    load_run(pts + b, std::min(kRun, count - b), u0_, v0_, cell_, r);
+    for (std::size_t i = 0; i < r.size; ++i) {
+      const float fu = r.u[i], fv = r.v[i];
+      const bool inside =
+          !cells_.empty() && r.z[i] > 0.05f && fu >= 0 && fv >= 0 && fu < float(width_) && fv < float(height_);
+      z[b + i] = inside ? cells_[std::size_t(int(fv)) * std::size_t(width_) + std::size_t(int(fu))] : -1.0f;
+    }
+  }
 }
 
 namespace {
@@ -54,13 +94,15 @@ double contradiction(const std::vector<Vec3>& sample, const Vec3& n, float offse
   // In whole points: a share is a count over size, and a count above the best one's is worse.
   const double most = std::round(std::min(stop, 1.0) * size);
   std::size_t bad = 0;
-  for (const Vec3& p : sample) {
-    const Vec3 q = mirror(p, n, offset);
-    const float z = view.nearest_z(q);
-    if (z < 0 || z > q.z() + tolerance) {  // nothing measured there, or measured behind it: seen through
-      ++bad;
-      if (double(bad) > most) break;
-    }
+  Vec3 q[kRun];
+  float z[kRun];
+  for (std::size_t b = 0; b < sample.size(); b += kRun) {
+    const std::size_t m = std::min(kRun, sample.size() - b);
+    for (std::size_t i = 0; i < m; ++i) q[i] = mirror(sample[b + i], n, offset);
+    view.nearest_z(q, m, z);
+    // Nothing measured there, or measured behind it: seen through.
+    for (std::size_t i = 0; i < m; ++i) bad += z[i] < 0 || z[i] > q[i].z() + tolerance;
+    if (double(bad) > most) break;  // (counted to the end of the run: still only worse than stop)
   }
   return double(bad) / size;
 }

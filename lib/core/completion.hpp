@@ -24,8 +24,14 @@ class ViewDepth {
   ViewDepth() = default;
   ViewDepth(const std::vector<Vec3>& points_camera, float cell_rad);
   bool empty() const { return cells_.empty(); }
-  /// Nearest measured z along the ray through p (camera frame), or a negative value: nothing measured.
-  float nearest_z(const Vec3& p) const;
+  /// For each of count points (camera frame), the nearest measured z along the ray through it,
+  /// or a negative value: nothing measured.
+  void nearest_z(const Vec3* points, std::size_t count, float* z) const;
+  float nearest_z(const Vec3& p) const {
+    float z;
+    nearest_z(&p, 1, &z);
+    return z;
+  }
 
  private:
   float cell_ = 0.003f, u0_ = 0, v0_ = 0;
