@@ -20,16 +20,47 @@ constexpr std::array<Step, 4> kAcross = {Step{1, 0}, Step{0, 1}, Step{1, 1}, Ste
 
 namespace {
 
-constexpr std::int32_t kNone = -1;
+// One cluster on its bounding box of the image grid: every step of the split reads and writes the
+// patch's arrays only, so clusters split on their own (on compute.threads threads) in arrays that stay
+// small. Cells are numbered row by row as the image is, so ordering cells orders pixels.
+struct Patch {
+  int u0 = 0, v0 = 0, w = 0, h = 0;  // the box: columns u0 .. u0 + w - 1, rows v0 .. v0 + h - 1
+  std::uint32_t width = 0;           // the image's
+  std::vector<std::uint32_t> cells;  // the cluster's cells, ascending
+  std::vector<char> in;              // cell -> in the cluster
+  std::vector<Vec3> p;               // cell -> its point (the cluster's cells only)
 
-// The pixel du, dv from pixel i when it lies on the grid and in the same cluster (owner), or -1.
-inline std::int64_t same_cluster(const std::vector<std::int32_t>& owner, std::uint32_t width, std::uint32_t height,
-                                 std::uint32_t i, int du, int dv) {
-  const int u = int(i % width) + du, v = int(i / width) + dv;
-  if (u < 0 || v < 0 || u >= int(width) || v >= int(height)) return -1;
-  const std::size_t j = std::size_t(v) * width + std::size_t(u);
-  return owner[j] == owner[i] ? std::int64_t(j) : -1;
-}
+  Patch(const std::vector<Vec3>& pts, std::uint32_t image_width, const std::vector<std::uint32_t>& pixels)
+      : width(image_width) {
+    if (pixels.empty()) return;
+    int u_hi = 0, v_hi = 0;
+    u0 = v0 = std::numeric_limits<int>::max();
+    for (std::uint32_t i : pixels) {
+      const int u = int(i % width), v = int(i / width);
+      u0 = std::min(u0, u), u_hi = std::max(u_hi, u), v0 = std::min(v0, v), v_hi = std::max(v_hi, v);
+    }
+    w = u_hi - u0 + 1, h = v_hi - v0 + 1;
+    in.assign(std::size_t(w) * std::size_t(h), 0);
+    p.resize(in.size());
+    cells.reserve(pixels.size());
+    for (std::uint32_t i : pixels) {
+      const std::uint32_t c = cell(i);
+      cells.push_back(c), in[c] = 1, p[c] = pts[i];
+    }
+  }
+  std::uint32_t cell(std::uint32_t pixel) const {
+    return std::uint32_t(int(pixel / width) - v0) * std::uint32_t(w) + std::uint32_t(int(pixel % width) - u0);
+  }
+  std::uint32_t pixel(std::uint32_t c) const {
+    return std::uint32_t(v0 + int(c) / w) * width + std::uint32_t(u0 + int(c) % w);
+  }
+  // The cell du, dv from cell c = (cu, cv) when it is in the cluster, or -1.
+  std::int64_t same(std::uint32_t c, int cu, int cv, int du, int dv) const {
+    if (cu + du < 0 || cv + dv < 0 || cu + du >= w || cv + dv >= h) return -1;
+    const std::int64_t j = std::int64_t(c) + std::int64_t(dv) * w + du;
+    return in[std::size_t(j)] ? j : -1;
+  }
+};
 
 // The most frequent value of v (ties: the smallest); v not empty.
 std::size_t most_frequent(std::vector<std::size_t> v) {
@@ -57,23 +88,21 @@ std::size_t most_frequent(std::vector<std::size_t> v) {
 //   nearest piece (centroids) its lowest points lie hang_lift_m or more above, and its own object's
 //   farther surface below its edge counts as the table: a bunny's head hides where it meets its body.
 // Heights are 2nd and 98th percentiles (without strays). The image's down must be the table's down
-// (normal.y < -0.3 in the camera frame, y down); otherwise nothing joins.
-void rejoin_unsupported(const std::vector<Vec3>& pts, std::uint32_t width, std::uint32_t height,
-                        const std::vector<std::int32_t>& owner, DisjointSets& sets,
-                        const std::vector<std::uint32_t>& cluster, const std::vector<std::int32_t>& loc,
-                        const std::vector<Vec3>& normal, const Support& support, const ClusterSettings& s,
-                        std::vector<std::int64_t>& slot, std::vector<std::uint32_t>& piece_of) {
+// (normal.y < -0.3 in the camera frame, y down); otherwise nothing joins. `pts` is the whole grid:
+// below a piece's edge the view may meet anything.
+void rejoin_unsupported(const std::vector<Vec3>& pts, std::uint32_t height, const Patch& patch, DisjointSets& sets,
+                        const std::vector<Vec3>& normal, const Support& support, const ClusterSettings& s) {
   if (!(support.table.normal.y() < -0.3f)) return;
   const int H = int(height);
   const float tol = float(s.tolerance_m), cos_face = float(std::cos(s.top_face_rad));
-  // slot: a piece's root -> its index; piece_of: a pixel's piece (this pass); both image-sized, shared
-  // by the clusters, each writing its own pixels.
+  std::vector<std::int64_t> slot(patch.in.size(), -1);      // a piece's root -> its index (this pass)
+  std::vector<std::uint32_t> piece_of(patch.in.size(), 0);  // a cell's piece (this pass)
   for (int pass = 0; pass < 3; ++pass) {
-    // The cluster's pieces, each with its pixels in raster order (clusters are ascending), and its
-    // lowest and highest points; a cluster the split left whole has nothing to join.
+    // The cluster's pieces, each with its cells in raster order, and its lowest and highest points;
+    // a cluster the split left whole has nothing to join.
     std::vector<std::uint32_t> roots;
     std::vector<std::vector<std::uint32_t>> members;
-    for (std::uint32_t i : cluster) {
+    for (std::uint32_t i : patch.cells) {
       const std::uint32_t root = sets.find(i);
       if (slot[root] < 0 || slot[root] >= std::int64_t(roots.size()) || roots[std::size_t(slot[root])] != root)
         slot[root] = std::int64_t(roots.size()), roots.push_back(root), members.emplace_back();
@@ -81,30 +110,29 @@ void rejoin_unsupported(const std::vector<Vec3>& pts, std::uint32_t width, std::
       members[std::size_t(slot[root])].push_back(i);
     }
     if (roots.size() < 2) break;
-    const std::int32_t id = owner[cluster[0]];
     const auto piece = [&](std::size_t i) { return std::size_t(piece_of[i]); };
     std::vector<float> low(roots.size()), high(roots.size());
     for (std::size_t k = 0; k < roots.size(); ++k) {
-      std::vector<float> h;
-      h.reserve(members[k].size());
-      for (std::uint32_t i : members[k]) h.push_back(support.table.signed_distance(pts[i]));
-      const std::size_t a = h.size() / 50, b = h.size() - 1 - h.size() / 50;
-      std::nth_element(h.begin(), h.begin() + std::ptrdiff_t(a), h.end());
-      low[k] = h[a];
-      std::nth_element(h.begin(), h.begin() + std::ptrdiff_t(b), h.end());
-      high[k] = h[b];
+      std::vector<float> hs;
+      hs.reserve(members[k].size());
+      for (std::uint32_t i : members[k]) hs.push_back(support.table.signed_distance(patch.p[i]));
+      const std::size_t a = hs.size() / 50, b = hs.size() - 1 - hs.size() / 50;
+      std::nth_element(hs.begin(), hs.begin() + std::ptrdiff_t(a), hs.end());
+      low[k] = hs[a];
+      std::nth_element(hs.begin(), hs.begin() + std::ptrdiff_t(b), hs.end());
+      high[k] = hs[b];
     }
     std::vector<Vec3> centroid(roots.size(), Vec3::Zero());
     for (std::size_t k = 0; k < roots.size(); ++k) {
-      for (std::uint32_t i : members[k]) centroid[k] += pts[i];
+      for (std::uint32_t i : members[k]) centroid[k] += patch.p[i];
       centroid[k] /= float(members[k].size());
     }
     const auto top_is_face = [&](std::size_t k) {
       std::size_t band = 0, face = 0;
       for (std::uint32_t i : members[k]) {
-        if (support.table.signed_distance(pts[i]) < high[k] - tol) continue;
+        if (support.table.signed_distance(patch.p[i]) < high[k] - tol) continue;
         ++band;
-        face += normal[std::size_t(loc[i])].dot(support.table.normal) >= cos_face;
+        face += normal[i].dot(support.table.normal) >= cos_face;
       }
       return double(face) >= s.top_face_share * double(band);
     };
@@ -120,13 +148,15 @@ void rejoin_unsupported(const std::vector<Vec3>& pts, std::uint32_t width, std::
           hangs_from.push_back(other);
       };
       bool touches = false;
-      for (std::uint32_t i : px)
+      for (std::uint32_t i : px) {
+        const int cu = int(i % std::uint32_t(patch.w)), cv = int(i / std::uint32_t(patch.w));
         for (const auto& dir : kFourNeighbours) {
-          const std::int64_t j = same_cluster(owner, width, height, i, dir[0], dir[1]);
+          const std::int64_t j = patch.same(i, cu, cv, dir[0], dir[1]);
           if (j < 0 || piece(std::size_t(j)) == k) continue;
           touches = true;
           contact(piece(std::size_t(j)));
         }
+      }
       // A piece that meets none (what holds it is hidden behind it: a bunny's head in front of
       // its body) may hang from the nearest piece (centroids) it floats above.
       if (!touches && rests_on.empty() && hangs_from.empty()) {
@@ -145,28 +175,28 @@ void rejoin_unsupported(const std::vector<Vec3>& pts, std::uint32_t width, std::
         continue;
       }
       if (hangs_from.empty()) continue;
-      // Each column's lowest pixel, and what the view meets below it.
-      std::uint32_t u_lo = width, u_hi = 0;  // the piece's columns (not the image's: no allocation per piece)
-      for (std::uint32_t i : px) u_lo = std::min(u_lo, i % width), u_hi = std::max(u_hi, i % width);
-      std::vector<std::int64_t> bottom(std::size_t(u_hi - u_lo) + 1, -1);
+      // Each column's lowest cell, and what the view meets below it.
+      std::vector<std::int64_t> bottom(std::size_t(patch.w), -1);
       for (std::uint32_t i : px) {
-        std::int64_t& b = bottom[i % width - u_lo];
+        std::int64_t& b = bottom[i % std::uint32_t(patch.w)];
         b = std::max(b, std::int64_t(i));
       }
       std::size_t open = 0, seen = 0;
       for (std::int64_t b : bottom) {
         if (b < 0) continue;
-        const Vec3& pb = pts[std::size_t(b)];
-        const int u = int(std::size_t(b) % width), v = int(std::size_t(b) / width);
+        const Vec3& pb = patch.p[std::size_t(b)];
+        const int cu = int(b % patch.w), cv = int(b / patch.w), v = patch.v0 + cv;
         for (int step = 1; step <= 3 && v + step < H; ++step) {
-          const std::size_t j = std::size_t(v + step) * width + std::size_t(u);
+          const std::size_t j = std::size_t(v + step) * patch.width + std::size_t(patch.u0 + cu);
           const Vec3& pj = pts[j];
-          if (!is_finite(pj) || (owner[j] == id && piece(j) == k)) continue;
+          // The cell below, when the patch holds it and it is the cluster's.
+          const std::size_t cj = std::size_t(b) + std::size_t(step) * std::size_t(patch.w);
+          const bool own = cv + step < patch.h && patch.in[cj];
+          if (!is_finite(pj) || (own && piece(cj) == k)) continue;
           ++seen;
           // Open: the table, or for a piece that meets none its own object's farther surface.
-          open +=
-              !(pj.norm() < pb.norm() - tol) &&
-              ((!touches && owner[j] == id) || double(support.table.signed_distance(pj)) < support.table_threshold_m);
+          open += !(pj.norm() < pb.norm() - tol) &&
+                  ((!touches && own) || double(support.table.signed_distance(pj)) < support.table_threshold_m);
           break;
         }
       }
@@ -178,160 +208,168 @@ void rejoin_unsupported(const std::vector<Vec3>& pts, std::uint32_t width, std::
   }
 }
 
+// One cluster's pieces (pixel indices, each ascending), before the size limits.
+std::vector<std::vector<std::uint32_t>> split_cluster(const std::vector<Vec3>& pts, std::uint32_t width,
+                                                      std::uint32_t height, const std::vector<std::uint32_t>& pixels,
+                                                      const ClusterSettings& s, const Support* support) {
+  const Patch patch(pts, width, pixels);
+  const std::vector<std::uint32_t>& c = patch.cells;
+  const std::vector<Vec3>& p = patch.p;
+  const std::size_t cells = patch.in.size();
+  auto same = [&](std::uint32_t i, int cu, int cv, int du, int dv) { return patch.same(i, cu, cv, du, dv); };
+  const auto column = [&](std::uint32_t i) { return int(i % std::uint32_t(patch.w)); };
+  const auto row = [&](std::uint32_t i) { return int(i / std::uint32_t(patch.w)); };
+  const int step = 1, r = int(s.normal_window_px) / 2, k = int(s.normal_step_px);
+  const float cos_max = float(std::cos(s.concavity_rad)), tol2 = float(s.tolerance_m * s.tolerance_m);
+  auto joined = [&](std::uint32_t i, std::int64_t j) {
+    return j >= 0 && (p[i] - p[std::size_t(j)]).squaredNorm() <= tol2;
+  };
+  const std::size_t min_points = std::size_t(std::max<std::int64_t>(1, s.min_points));
+  std::vector<Vec3> raw(cells, Vec3::Zero()), normal(cells, Vec3::Zero());
+  std::vector<char> boundary(cells, 0), placed(cells, 0);
+  std::vector<std::uint32_t> size(cells, 0);  // by root
+  DisjointSets sets(cells);
+
+  // Normals: central differences across one pixel, averaged over a window.
+  for (std::uint32_t i : c) {
+    const int cu = column(i), cv = row(i);
+    const std::int64_t a = same(i, cu, cv, step, 0), b = same(i, cu, cv, -step, 0), d = same(i, cu, cv, 0, step),
+                       e = same(i, cu, cv, 0, -step);
+    const Vec3 dx = (a >= 0 ? p[std::size_t(a)] : p[i]) - (b >= 0 ? p[std::size_t(b)] : p[i]);
+    const Vec3 dy = (d >= 0 ? p[std::size_t(d)] : p[i]) - (e >= 0 ? p[std::size_t(e)] : p[i]);
+    if ((a < 0 && b < 0) || (d < 0 && e < 0)) continue;
+    Vec3 across = dx.cross(dy);
+    if (!(across.squaredNorm() > 0)) continue;
+    across.normalize();
+    raw[i] = across.dot(p[i]) > 0 ? Vec3(-across) : across;  // towards the camera
+  }
+  // (The window's cells in the order same() would visit them, through plain pointers: the hot loop.)
+  const char* own = patch.in.data();
+  const Vec3* raw_of = raw.data();
+  const int W = patch.w, Hh = patch.h;
+  for (std::uint32_t i : c) {
+    const int cu = column(i), cv = row(i), u_lo = std::max(cu - r, 0), u_hi = std::min(cu + r, W - 1);
+    Vec3 sum = Vec3::Zero();
+    for (int vv = std::max(cv - r, 0); vv <= std::min(cv + r, Hh - 1); ++vv) {
+      const std::size_t at = std::size_t(vv) * std::size_t(W);
+      for (int uu = u_lo; uu <= u_hi; ++uu)
+        if (own[at + std::size_t(uu)]) sum += raw_of[at + std::size_t(uu)];
+    }
+    if (sum.squaredNorm() > 0) normal[i] = sum.normalized();
+  }
+
+  // Boundary cells: the normals k pixels before and after turn towards each other by more than the tolerance.
+  for (std::uint32_t i : c) {
+    const int cu = column(i), cv = row(i);
+    for (const auto& dir : kAcross) {
+      const std::int64_t a = same(i, cu, cv, -k * dir[0], -k * dir[1]), b = same(i, cu, cv, k * dir[0], k * dir[1]);
+      if (a < 0 || b < 0) continue;
+      const Vec3 &na = normal[std::size_t(a)], &nb = normal[std::size_t(b)];
+      if (na.isZero() || nb.isZero() || na.dot(nb) >= cos_max) continue;
+      if ((na - nb).dot(p[std::size_t(a)] - p[std::size_t(b)]) < 0) {
+        boundary[i] = 1;
+        break;
+      }
+    }
+  }
+
+  // Regions: 4-connected, depth-continuous cells off the boundary.
+  for (std::uint32_t i : c) {
+    if (boundary[i]) continue;
+    const int cu = column(i), cv = row(i);
+    for (const auto& dir : kForward) {
+      const std::int64_t j = same(i, cu, cv, dir[0], dir[1]);
+      if (j >= 0 && !boundary[std::size_t(j)] && joined(i, j)) sets.unite(i, std::uint32_t(j));
+    }
+  }
+  // Boundary cells join the region next to them, growing out from the regions.
+  std::vector<std::uint32_t> frontier, next;
+  for (std::uint32_t i : c)
+    if (!boundary[i]) placed[i] = 1, frontier.push_back(i);
+  while (!frontier.empty()) {
+    next.clear();
+    for (std::uint32_t i : frontier) {
+      const int cu = column(i), cv = row(i);
+      for (const auto& dir : kFourNeighbours) {
+        const std::int64_t j = same(i, cu, cv, dir[0], dir[1]);
+        if (j < 0 || placed[std::size_t(j)] || !joined(i, j)) continue;
+        placed[std::size_t(j)] = 1;
+        sets.unite(sets.find(i), std::uint32_t(j));
+        next.push_back(std::uint32_t(j));
+      }
+    }
+    std::sort(next.begin(), next.end());
+    frontier.swap(next);
+  }
+  // Small regions join the neighbour they touch most (same cluster, depth-continuous), smallest first.
+  std::vector<std::uint32_t> root_of(c.size());
+  for (int pass = 0; pass < 3; ++pass) {
+    for (std::size_t a = 0; a < c.size(); ++a) root_of[a] = sets.find(c[a]), size[root_of[a]] = 0;
+    for (std::uint32_t ri : root_of) ++size[ri];
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> contacts;  // (small region, neighbour region)
+    for (std::size_t a = 0; a < c.size(); ++a) {
+      const std::uint32_t i = c[a], ri = root_of[a];
+      if (size[ri] >= min_points) continue;
+      const int cu = column(i), cv = row(i);
+      for (const auto& dir : kFourNeighbours) {
+        const std::int64_t j = same(i, cu, cv, dir[0], dir[1]);
+        if (!joined(i, j)) continue;
+        const std::uint32_t rj = sets.find(std::uint32_t(j));
+        if (rj != ri) contacts.emplace_back(ri, rj);
+      }
+    }
+    if (contacts.empty()) break;
+    std::sort(contacts.begin(), contacts.end());
+    // For each small region (ascending by root), the neighbour with the most contacts (ties: the larger, then
+    // the lower root).
+    for (std::size_t a = 0; a < contacts.size();) {
+      std::size_t b = a;
+      std::uint32_t best = contacts[a].second, best_count = 0;
+      while (b < contacts.size() && contacts[b].first == contacts[a].first) {
+        std::size_t e = b;
+        while (e < contacts.size() && contacts[e] == contacts[b]) ++e;
+        const std::uint32_t count = std::uint32_t(e - b), rj = contacts[b].second;
+        if (count > best_count || (count == best_count && size[rj] > size[best])) best = rj, best_count = count;
+        b = e;
+      }
+      sets.unite(contacts[a].first, best);
+      a = b;
+    }
+  }
+
+  if (support) rejoin_unsupported(pts, height, patch, sets, normal, *support, s);
+
+  // The regions, each as pixels in ascending order.
+  std::vector<std::vector<std::uint32_t>> pieces;
+  std::vector<std::int64_t> slot(cells, -1);  // a region's root -> its index in pieces
+  for (std::uint32_t i : c) {
+    const std::uint32_t root = sets.find(i);
+    if (slot[root] < 0) slot[root] = std::int64_t(pieces.size()), pieces.emplace_back();
+    pieces[std::size_t(slot[root])].push_back(patch.pixel(i));
+  }
+  return pieces;
+}
+
 }  // namespace
 
 std::vector<std::vector<std::uint32_t>> split_concave(const std::vector<Vec3>& pts, std::uint32_t width,
                                                       std::uint32_t height,
                                                       const std::vector<std::vector<std::uint32_t>>& clusters,
                                                       const ClusterSettings& s, const Support* support, int threads) {
-  const std::size_t n = pts.size();
-  if (height <= 1 || std::size_t(width) * height != n || clusters.empty()) return clusters;
-  std::vector<std::int32_t> owner(n, kNone);
-  for (std::size_t c = 0; c < clusters.size(); ++c)
-    for (std::uint32_t i : clusters[c]) owner[i] = std::int32_t(c);
-  auto same = [&](std::uint32_t i, int du, int dv) { return same_cluster(owner, width, height, i, du, dv); };
-  // The clusters' pixels numbered 0..m-1 (loc): per-pixel values are stored for them only.
-  std::vector<std::int32_t> loc(n, kNone);
-  std::int32_t m = 0;
-  for (const auto& c : clusters)
-    for (std::uint32_t i : c) loc[i] = m++;
-  const auto at = [&](std::int64_t i) { return std::size_t(loc[std::size_t(i)]); };
-
-  const int h = 1, r = int(s.normal_window_px) / 2, k = int(s.normal_step_px);
-  const float cos_max = float(std::cos(s.concavity_rad)), tol2 = float(s.tolerance_m * s.tolerance_m);
-  auto joined = [&](std::uint32_t i, std::int64_t j) {
-    return j >= 0 && (pts[i] - pts[std::size_t(j)]).squaredNorm() <= tol2;
-  };
-  const std::size_t min_points = std::size_t(std::max<std::int64_t>(1, s.min_points));
-  std::vector<Vec3> raw(std::size_t(m), Vec3::Zero()), normal(std::size_t(m), Vec3::Zero());
-  std::vector<char> boundary(n, 0), placed(n, 0);
-  std::vector<std::uint32_t> size(n, 0);  // by root
-  std::vector<std::int64_t> slot(support ? n : 0, -1);
-  std::vector<std::uint32_t> piece_of(support ? n : 0, 0);
-  DisjointSets sets(n);
-  // Each cluster on its own (on compute.threads threads): every step reads and writes its pixels only,
-  // so the result does not depend on the order or the number of threads.
+  if (height <= 1 || std::size_t(width) * height != pts.size() || clusters.empty()) return clusters;
+  // Each cluster on its own (on compute.threads threads): the result does not depend on the order or
+  // the number of threads.
+  std::vector<std::vector<std::vector<std::uint32_t>>> pieces(clusters.size());
   detail::parallel_for(clusters.size(), threads, [&](std::size_t ci) {
-    const std::vector<std::uint32_t>& c = clusters[ci];
-    // Normals: central differences across one pixel, averaged over a window.
-    for (std::uint32_t i : c) {
-      const std::int64_t a = same(i, h, 0), b = same(i, -h, 0), d = same(i, 0, h), e = same(i, 0, -h);
-      const Vec3 dx = (a >= 0 ? pts[std::size_t(a)] : pts[i]) - (b >= 0 ? pts[std::size_t(b)] : pts[i]);
-      const Vec3 dy = (d >= 0 ? pts[std::size_t(d)] : pts[i]) - (e >= 0 ? pts[std::size_t(e)] : pts[i]);
-      if ((a < 0 && b < 0) || (d < 0 && e < 0)) continue;
-      Vec3 across = dx.cross(dy);
-      if (!(across.squaredNorm() > 0)) continue;
-      across.normalize();
-      raw[at(i)] = across.dot(pts[i]) > 0 ? Vec3(-across) : across;  // towards the camera
-    }
-    // (The window's pixels in the order same() would visit them, through plain pointers: the hot loop.)
-    const std::int32_t* own = owner.data();
-    const std::int32_t* index = loc.data();
-    const Vec3* raw_of = raw.data();
-    const int W = int(width), Hh = int(height);
-    for (std::uint32_t i : c) {
-      const int u = int(i % width), v = int(i / width), u_lo = std::max(u - r, 0), u_hi = std::min(u + r, W - 1);
-      const std::int32_t id = own[i];
-      Vec3 sum = Vec3::Zero();
-      for (int vv = std::max(v - r, 0); vv <= std::min(v + r, Hh - 1); ++vv) {
-        const std::size_t row = std::size_t(vv) * width;
-        for (int uu = u_lo; uu <= u_hi; ++uu)
-          if (own[row + std::size_t(uu)] == id) sum += raw_of[index[row + std::size_t(uu)]];
-      }
-      if (sum.squaredNorm() > 0) normal[at(i)] = sum.normalized();
-    }
-
-    // Boundary pixels: the normals k pixels before and after turn towards each other by more than the tolerance.
-    for (std::uint32_t i : c) {
-      for (const auto& dir : kAcross) {
-        const std::int64_t a = same(i, -k * dir[0], -k * dir[1]), b = same(i, k * dir[0], k * dir[1]);
-        if (a < 0 || b < 0) continue;
-        const Vec3 &na = normal[at(a)], &nb = normal[at(b)];
-        if (na.isZero() || nb.isZero() || na.dot(nb) >= cos_max) continue;
-        if ((na - nb).dot(pts[std::size_t(a)] - pts[std::size_t(b)]) < 0) {
-          boundary[i] = 1;
-          break;
-        }
-      }
-    }
-
-    // Regions: 4-connected, depth-continuous pixels off the boundary.
-    for (std::uint32_t i : c) {
-      if (boundary[i]) continue;
-      for (const auto& dir : kForward) {
-        const std::int64_t j = same(i, dir[0], dir[1]);
-        if (joined(i, j) && !boundary[std::size_t(j)]) sets.unite(i, std::uint32_t(j));
-      }
-    }
-    // Boundary pixels join the region next to them, growing out from the regions.
-    std::vector<std::uint32_t> frontier, next;
-    for (std::uint32_t i : c)
-      if (!boundary[i]) placed[i] = 1, frontier.push_back(i);
-    while (!frontier.empty()) {
-      next.clear();
-      for (std::uint32_t i : frontier)
-        for (const auto& dir : kFourNeighbours) {
-          const std::int64_t j = same(i, dir[0], dir[1]);
-          if (!joined(i, j) || placed[std::size_t(j)]) continue;
-          placed[std::size_t(j)] = 1;
-          sets.unite(sets.find(i), std::uint32_t(j));
-          next.push_back(std::uint32_t(j));
-        }
-      std::sort(next.begin(), next.end());
-      frontier.swap(next);
-    }
-    // Small regions join the neighbour they touch most (same cluster, depth-continuous), smallest first.
-    for (int pass = 0; pass < 3; ++pass) {
-      for (std::uint32_t i : c) size[sets.find(i)] = 0;
-      for (std::uint32_t i : c) ++size[sets.find(i)];
-      std::vector<std::pair<std::uint32_t, std::uint32_t>> contacts;  // (small region, neighbour region)
-      for (std::uint32_t i : c) {
-        const std::uint32_t ri = sets.find(i);
-        if (size[ri] >= min_points) continue;
-        for (const auto& dir : kFourNeighbours) {
-          const std::int64_t j = same(i, dir[0], dir[1]);
-          if (!joined(i, j)) continue;
-          const std::uint32_t rj = sets.find(std::uint32_t(j));
-          if (rj != ri) contacts.emplace_back(ri, rj);
-        }
-      }
-      if (contacts.empty()) break;
-      std::sort(contacts.begin(), contacts.end());
-      // For each small region (ascending by root), the neighbour with the most contacts (ties: the larger, then
-      // the lower root).
-      for (std::size_t a = 0; a < contacts.size();) {
-        std::size_t b = a;
-        std::uint32_t best = contacts[a].second, best_count = 0;
-        while (b < contacts.size() && contacts[b].first == contacts[a].first) {
-          std::size_t e = b;
-          while (e < contacts.size() && contacts[e] == contacts[b]) ++e;
-          const std::uint32_t count = std::uint32_t(e - b), rj = contacts[b].second;
-          if (count > best_count || (count == best_count && size[rj] > size[best])) best = rj, best_count = count;
-          b = e;
-        }
-        sets.unite(contacts[a].first, best);
-        a = b;
-      }
-    }
-
-    if (support) rejoin_unsupported(pts, width, height, owner, sets, c, loc, normal, *support, s, slot, piece_of);
+    pieces[ci] = split_cluster(pts, width, height, clusters[ci], s, support);
   });
-
   // Regions as clusters, sizes as euclidean_clusters', largest first, ties by first index.
   std::vector<std::vector<std::uint32_t>> out;
-  slot.assign(n, -1);                      // a region's root -> its index in out
-  for (std::uint32_t i = 0; i < n; ++i) {  // the clusters' pixels in ascending order
-    if (owner[i] == kNone) continue;
-    const std::uint32_t root = sets.find(i);
-    if (slot[root] < 0) slot[root] = std::int64_t(out.size()), out.emplace_back();
-    out[std::size_t(slot[root])].push_back(i);
-  }
-  out.erase(std::remove_if(out.begin(), out.end(),
-                           [&](const std::vector<std::uint32_t>& c) {
-                             return std::int64_t(c.size()) < s.min_points || std::int64_t(c.size()) > s.max_points;
-                           }),
-            out.end());
-  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
+  for (auto& of_cluster : pieces)
+    for (auto& piece : of_cluster)
+      if (std::int64_t(piece.size()) >= s.min_points && std::int64_t(piece.size()) <= s.max_points)
+        out.push_back(std::move(piece));
+  order_largest_first(out);
   return out;
 }
 
