@@ -8,24 +8,30 @@ namespace geograsp {
 
 namespace {
 
-// Points go through the grid in runs: their coordinates copied apart, so that the divisions
-// (the cost of both building and reading the grid) run in plain loops the compiler vectorizes.
-// A packed division rounds as a single one does: the same cells as one point at a time.
+// Points go through the grid in runs, their coordinates apart, so that the divisions (the cost of
+// both building and reading the grid) run in plain loops the compiler vectorizes. A packed division
+// rounds as a single one does: the same cells as one point at a time.
 constexpr std::size_t kRun = 64;
+
+// (x / z - u0) / cell and (y / z - v0) / cell for count <= kRun points.
+void cells_of(const float* __restrict x, const float* __restrict y, const float* __restrict z, std::size_t count,
+              float u0, float v0, float cell, float* __restrict u, float* __restrict v) {
+  for (std::size_t i = 0; i < count; ++i) {
+    u[i] = (x[i] / z[i] - u0) / cell;
+    v[i] = (y[i] / z[i] - v0) / cell;
+  }
+}
 
 struct Run {
   std::size_t size = 0;
   float x[kRun], y[kRun], z[kRun];
-  float u[kRun], v[kRun];  // (x / z - u0) / cell, (y / z - v0) / cell
+  float u[kRun], v[kRun];  // cells_of()
 };
 
 void load_run(const Vec3* p, std::size_t count, float u0, float v0, float cell, Run& r) {
   r.size = count;
   for (std::size_t i = 0; i < count; ++i) r.x[i] = p[i].x(), r.y[i] = p[i].y(), r.z[i] = p[i].z();
-  for (std::size_t i = 0; i < count; ++i) {
-    r.u[i] = (r.x[i] / r.z[i] - u0) / cell;
-    r.v[i] = (r.y[i] / r.z[i] - v0) / cell;
-  }
+  cells_of(r.x, r.y, r.z, count, u0, v0, cell, r.u, r.v);
 }
 
 bool seen(const Run& r, std::size_t i) {
@@ -65,15 +71,16 @@ ViewDepth::ViewDepth(const std::vector<Vec3>& pts, float cell_rad) : cell_(cell_
   }
 }
 
-void ViewDepth::nearest_z(const Vec3* pts, std::size_t count, float* z) const {
-  Run r;
+void ViewDepth::nearest_z(const float* x, const float* y, const float* z, std::size_t count, float* out) const {
+  float u[kRun], v[kRun];
   for (std::size_t b = 0; b < count; b += kRun) {
-    load_run(pts + b, std::min(kRun, count - b), u0_, v0_, cell_, r);
-    for (std::size_t i = 0; i < r.size; ++i) {
-      const float fu = r.u[i], fv = r.v[i];
+    const std::size_t m = std::min(kRun, count - b);
+    cells_of(x + b, y + b, z + b, m, u0_, v0_, cell_, u, v);
+    for (std::size_t i = 0; i < m; ++i) {
+      const float fu = u[i], fv = v[i];
       const bool inside =
-          !cells_.empty() && r.z[i] > 0.05f && fu >= 0 && fv >= 0 && fu < float(width_) && fv < float(height_);
-      z[b + i] = inside ? cells_[std::size_t(int(fv)) * std::size_t(width_) + std::size_t(int(fu))] : -1.0f;
+          !cells_.empty() && z[b + i] > 0.05f && fu >= 0 && fv >= 0 && fu < float(width_) && fv < float(height_);
+      out[b + i] = inside ? cells_[std::size_t(int(fv)) * std::size_t(width_) + std::size_t(int(fu))] : -1.0f;
     }
   }
 }
@@ -84,24 +91,38 @@ Vec3 mirror(const Vec3& p, const Vec3& n, float offset) {
   return p - 2.0f * (n.dot(p) + offset) * n;
 }
 
+// The points that decide, coordinates apart.
+struct Sample {
+  std::vector<Vec3> points;
+  std::vector<float> x, y, z;
+};
+
 // Share of (a sample of) the mirrored points that the view contradicts; the
 // count stops once the share exceeds `stop` (the caller's best so far: the
-// result then only needs to be worse than it).
-double contradiction(const std::vector<Vec3>& sample, const Vec3& n, float offset, const ViewDepth& view,
-                     float tolerance, double stop) {
-  if (sample.empty()) return 1.0;
-  const double size = double(sample.size());
+// result then only needs to be worse than it). `along` holds n.dot(p) for each
+// sample point p, the same for every offset.
+double contradiction(const Sample& sample, const std::vector<float>& along, const Vec3& n, float offset,
+                     const ViewDepth& view, float tolerance, double stop) {
+  const std::size_t count = sample.points.size();
+  if (count == 0) return 1.0;
+  const double size = double(count);
   // In whole points: a share is a count over size, and a count above the best one's is worse.
   const double most = std::round(std::min(stop, 1.0) * size);
   std::size_t bad = 0;
-  Vec3 q[kRun];
-  float z[kRun];
-  for (std::size_t b = 0; b < sample.size(); b += kRun) {
-    const std::size_t m = std::min(kRun, sample.size() - b);
-    for (std::size_t i = 0; i < m; ++i) q[i] = mirror(sample[b + i], n, offset);
-    view.nearest_z(q, m, z);
+  // Runs of 16: long enough for vectorized loops, short enough that a hypothesis stops soon after
+  // its count exceeds the best.
+  constexpr std::size_t kCheck = 16;
+  float qx[kCheck], qy[kCheck], qz[kCheck], z[kCheck];
+  const float nx = n.x(), ny = n.y(), nz = n.z();
+  for (std::size_t b = 0; b < count; b += kCheck) {
+    const std::size_t m = std::min(kCheck, count - b);
+    for (std::size_t i = 0; i < m; ++i) {  // mirror(), coordinate by coordinate
+      const float t = 2.0f * (along[b + i] + offset);
+      qx[i] = sample.x[b + i] - t * nx, qy[i] = sample.y[b + i] - t * ny, qz[i] = sample.z[b + i] - t * nz;
+    }
+    view.nearest_z(qx, qy, qz, m, z);
     // Nothing measured there, or measured behind it: seen through.
-    for (std::size_t i = 0; i < m; ++i) bad += z[i] < 0 || z[i] > q[i].z() + tolerance;
+    for (std::size_t i = 0; i < m; ++i) bad += z[i] < 0 || z[i] > qz[i] + tolerance;
     if (double(bad) > most) break;  // (counted to the end of the run: still only worse than stop)
   }
   return double(bad) / size;
@@ -121,9 +142,12 @@ Completion complete_by_symmetry(const std::vector<Vec3>& pts, const Vec3& c, con
   const Vec3 h0 = away.normalized(), side = up.cross(h0);
 
   // At most 400 points decide (every k-th: deterministic).
-  std::vector<Vec3> sample;
+  Sample sample;
   const std::size_t stride = std::max<std::size_t>(1, pts.size() / 400);
-  for (std::size_t i = 0; i < pts.size(); i += stride) sample.push_back(pts[i]);
+  for (std::size_t i = 0; i < pts.size(); i += stride) {
+    sample.points.push_back(pts[i]);
+    sample.x.push_back(pts[i].x()), sample.y.push_back(pts[i].y()), sample.z.push_back(pts[i].z());
+  }
 
   const float tol = float(s.tolerance_m);
   // The plane lies within the object's visible depth: an object is not deeper
@@ -142,7 +166,11 @@ Completion complete_by_symmetry(const std::vector<Vec3>& pts, const Vec3& c, con
     const double a = k * s.angle_step_rad;
     const Vec3 n = (float(std::cos(a)) * h0 + float(std::sin(a)) * side).normalized();
     double angle_best = 2.0, angle_t = 0;
-    auto cost = [&](double t) { return contradiction(sample, n, -(n.dot(c) + float(t)), view, tol, angle_best); };
+    std::vector<float> along(sample.points.size());
+    for (std::size_t i = 0; i < along.size(); ++i) along[i] = n.dot(sample.points[i]);
+    auto cost = [&](double t) {
+      return contradiction(sample, along, n, -(n.dot(c) + float(t)), view, tol, angle_best);
+    };
     const double coarse = 0.01;
     for (double t = 0; t <= max_offset + 1e-9; t += coarse) {
       const double v = cost(t);

@@ -24,13 +24,13 @@ class ViewDepth {
   ViewDepth() = default;
   ViewDepth(const std::vector<Vec3>& points_camera, float cell_rad);
   bool empty() const { return cells_.empty(); }
-  /// For each of count points (camera frame), the nearest measured z along the ray through it,
-  /// or a negative value: nothing measured.
-  void nearest_z(const Vec3* points, std::size_t count, float* z) const;
+  /// For each of count points (camera frame, coordinates apart), the nearest measured z along the ray
+  /// through it, or a negative value: nothing measured.
+  void nearest_z(const float* x, const float* y, const float* z, std::size_t count, float* out) const;
   float nearest_z(const Vec3& p) const {
-    float z;
-    nearest_z(&p, 1, &z);
-    return z;
+    float out;
+    nearest_z(&p.x(), &p.y(), &p.z(), 1, &out);
+    return out;
   }
 
  private:

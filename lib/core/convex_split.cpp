@@ -243,19 +243,41 @@ std::vector<std::vector<std::uint32_t>> split_cluster(const std::vector<Vec3>& p
     across.normalize();
     raw[i] = across.dot(p[i]) > 0 ? Vec3(-across) : across;  // towards the camera
   }
-  // (The window's cells in the order same() would visit them, through plain pointers: the hot loop.)
-  const char* own = patch.in.data();
-  const Vec3* raw_of = raw.data();
-  const int W = patch.w, Hh = patch.h;
+  // The window's sums, a row of cells at a time over a zero-padded copy of the raw normals, one
+  // coordinate at a time, in loops the compiler vectorizes: each cell adds the same terms in the same
+  // order as a loop over its own window (rows, then columns). Cells outside the cluster add +0, which
+  // changes no sum (one that starts at +0 is never -0).
+  const int W = patch.w, Hh = patch.h, pw = W + 2 * r;
+  const std::size_t plane = std::size_t(pw) * std::size_t(Hh + 2 * r);
+  std::vector<float> padded(3 * plane, 0.0f);                        // x, y, z planes
+  std::vector<int> lo(std::size_t(Hh), W), hi(std::size_t(Hh), -1);  // each row's first and last cell
   for (std::uint32_t i : c) {
-    const int cu = column(i), cv = row(i), u_lo = std::max(cu - r, 0), u_hi = std::min(cu + r, W - 1);
-    Vec3 sum = Vec3::Zero();
-    for (int vv = std::max(cv - r, 0); vv <= std::min(cv + r, Hh - 1); ++vv) {
-      const std::size_t at = std::size_t(vv) * std::size_t(W);
-      for (int uu = u_lo; uu <= u_hi; ++uu)
-        if (own[at + std::size_t(uu)]) sum += raw_of[at + std::size_t(uu)];
+    const int cu = column(i), cv = row(i);
+    const std::size_t at = std::size_t(cv + r) * std::size_t(pw) + std::size_t(cu + r);
+    for (int d = 0; d < 3; ++d) padded[std::size_t(d) * plane + at] = raw[i][d];
+    lo[std::size_t(cv)] = std::min(lo[std::size_t(cv)], cu), hi[std::size_t(cv)] = std::max(hi[std::size_t(cv)], cu);
+  }
+  std::vector<float> sums(3 * std::size_t(W));
+  for (int cv = 0; cv < Hh; ++cv) {
+    const int a = lo[std::size_t(cv)], n_row = hi[std::size_t(cv)] - a + 1;
+    if (n_row <= 0) continue;
+    for (int d = 0; d < 3; ++d) {
+      float* sum = sums.data() + std::size_t(d) * std::size_t(W);
+      std::fill(sum, sum + n_row, 0.0f);
+      for (int dv = 0; dv <= 2 * r; ++dv)
+        for (int du = 0; du <= 2 * r; ++du) {
+          // Padded row cv + dv is the patch's row cv + dv - r; padded column a + x + du its column a + x + du - r.
+          const float* in =
+              padded.data() + std::size_t(d) * plane + std::size_t(cv + dv) * std::size_t(pw) + std::size_t(a + du);
+          for (int x = 0; x < n_row; ++x) sum[x] += in[x];
+        }
     }
-    if (sum.squaredNorm() > 0) normal[i] = sum.normalized();
+    for (int x = 0; x < n_row; ++x) {
+      const std::size_t i = std::size_t(cv) * std::size_t(W) + std::size_t(a + x);
+      if (!patch.in[i]) continue;
+      const Vec3 sum(sums[std::size_t(x)], sums[std::size_t(W + x)], sums[std::size_t(2 * W + x)]);
+      if (sum.squaredNorm() > 0) normal[i] = sum.normalized();
+    }
   }
 
   // Boundary cells: the normals k pixels before and after turn towards each other by more than the tolerance.
