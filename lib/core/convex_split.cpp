@@ -208,6 +208,30 @@ void rejoin_unsupported(const std::vector<Vec3>& pts, std::uint32_t height, cons
   }
 }
 
+// One row of the boundary test, for one direction: the planes (usable, normal x y z, point x y z) k
+// pixels before and after each cell. hit[x] becomes 1 where the two normals are usable, turn by more
+// than the tolerance (dot below cos_max) and towards each other ((na - nb).(pa - pb) < 0). Each dot
+// product adds its terms in Eigen's own order for three floats (x0 y0 + (x1 y1 + x2 y2)), so the
+// decisions are those of na.dot(nb) one cell at a time; the loop vectorizes.
+struct BoundaryRow {
+  const float* before[7];
+  const float* after[7];
+};
+void boundary_row(const BoundaryRow& r, std::size_t count, float cos_max, std::int32_t* __restrict hit) {
+  const float *ua = r.before[0], *ub = r.after[0];
+  const float *ax = r.before[1], *ay = r.before[2], *az = r.before[3];
+  const float *bx = r.after[1], *by = r.after[2], *bz = r.after[3];
+  const float *pax = r.before[4], *pay = r.before[5], *paz = r.before[6];
+  const float *pbx = r.after[4], *pby = r.after[5], *pbz = r.after[6];
+  for (std::size_t x = 0; x < count; ++x) {
+    const float dot = ax[x] * bx[x] + (ay[x] * by[x] + az[x] * bz[x]);
+    const float towards = (ax[x] - bx[x]) * (pax[x] - pbx[x]) +
+                          ((ay[x] - by[x]) * (pay[x] - pby[x]) + (az[x] - bz[x]) * (paz[x] - pbz[x]));
+    // Without a branch, in lanes as wide as the floats': the loop vectorizes.
+    hit[x] |= std::int32_t(ua[x] * ub[x] > 0) & std::int32_t(!(dot >= cos_max)) & std::int32_t(towards < 0);
+  }
+}
+
 // One cluster's pieces (pixel indices, each ascending), before the size limits.
 std::vector<std::vector<std::uint32_t>> split_cluster(const std::vector<Vec3>& pts, std::uint32_t width,
                                                       std::uint32_t height, const std::vector<std::uint32_t>& pixels,
@@ -281,16 +305,36 @@ std::vector<std::vector<std::uint32_t>> split_cluster(const std::vector<Vec3>& p
   }
 
   // Boundary cells: the normals k pixels before and after turn towards each other by more than the tolerance.
-  for (std::uint32_t i : c) {
-    const int cu = column(i), cv = row(i);
-    for (const auto& dir : kAcross) {
-      const std::int64_t a = same(i, cu, cv, -k * dir[0], -k * dir[1]), b = same(i, cu, cv, k * dir[0], k * dir[1]);
-      if (a < 0 || b < 0) continue;
-      const Vec3 &na = normal[std::size_t(a)], &nb = normal[std::size_t(b)];
-      if (na.isZero() || nb.isZero() || na.dot(nb) >= cos_max) continue;
-      if ((na - nb).dot(p[std::size_t(a)] - p[std::size_t(b)]) < 0) {
-        boundary[i] = 1;
-        break;
+  // A row at a time over zero-padded planes of the normals and the points, coordinates apart (boundary_row).
+  {
+    const int g = std::max(k, 0), gw = W + 2 * g;
+    const std::size_t gplane = std::size_t(gw) * std::size_t(Hh + 2 * g);
+    std::vector<float> planes(7 * gplane, 0.0f);
+    float* use = planes.data();  // 1: a cluster cell with a normal
+    for (std::uint32_t i : c) {
+      const std::size_t at = std::size_t(row(i) + g) * std::size_t(gw) + std::size_t(column(i) + g);
+      use[at] = normal[i].isZero() ? 0.0f : 1.0f;
+      for (int d = 0; d < 3; ++d)
+        planes[std::size_t(1 + d) * gplane + at] = normal[i][d], planes[std::size_t(4 + d) * gplane + at] = p[i][d];
+    }
+    std::vector<std::int32_t> hit(static_cast<std::size_t>(W));
+    for (int cv = 0; cv < Hh; ++cv) {
+      const int a = lo[std::size_t(cv)], n_row = hi[std::size_t(cv)] - a + 1;
+      if (n_row <= 0) continue;
+      std::fill(hit.begin(), hit.begin() + n_row, 0);
+      const std::size_t base = std::size_t(cv + g) * std::size_t(gw) + std::size_t(a + g);
+      for (const auto& dir : kAcross) {
+        const std::ptrdiff_t off = std::ptrdiff_t(k) * (dir[0] + std::ptrdiff_t(dir[1]) * gw);
+        BoundaryRow rows;
+        for (int q = 0; q < 7; ++q) {
+          rows.before[q] = planes.data() + std::size_t(q) * gplane + std::ptrdiff_t(base) - off;
+          rows.after[q] = planes.data() + std::size_t(q) * gplane + std::ptrdiff_t(base) + off;
+        }
+        boundary_row(rows, std::size_t(n_row), cos_max, hit.data());
+      }
+      for (int x = 0; x < n_row; ++x) {
+        const std::size_t i = std::size_t(cv) * std::size_t(W) + std::size_t(a + x);
+        if (patch.in[i] && hit[std::size_t(x)]) boundary[i] = 1;
       }
     }
   }
