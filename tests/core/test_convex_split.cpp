@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <random>
 
 #include "geograsp/config.hpp"
 #include "geograsp/pipeline.hpp"
@@ -210,3 +211,17 @@ TEST_CASE("lccp (PCL's LCCP, the reference): touching boxes come apart, single o
   }
 }
 #endif
+
+TEST_CASE("convex split: Eigen's dot product of three floats adds x0 y0 + (x1 y1 + x2 y2), as boundary_row does",
+          "[convex]") {
+  // The split's vectorized boundary test writes the products out in this order to take the same
+  // decisions as Vec3::dot; an Eigen that added them otherwise would change boundary pixels.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-1, 1);
+  std::size_t differ = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const Vec3 a(u(rng), u(rng), u(rng)), b(u(rng), u(rng), u(rng));
+    differ += a.dot(b) != a.x() * b.x() + (a.y() * b.y() + a.z() * b.z());
+  }
+  CHECK(differ == 0);
+}
