@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Regenerates tests/golden/<method>/<set>/<sample>.json: geograsp-cli's output
 # for every bundled sample (timings off), for the paper's method and for the
-# default (completed), each with the settings tests/golden/methods.txt names (the
-# paper's: its segmentation too). Legitimate only for an intended change of a method or its output,
+# default (completed), each with the configuration and settings tests/golden/methods.txt names (the
+# paper's: config/paper.json, its segmentation too). Legitimate only for an intended change of a method or its output,
 # explained in the commit that carries the new files.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -15,7 +15,8 @@ for method in paper completed; do
     mkdir -p "tests/golden/$method/$set"
     for f in data/samples/$set/*.pcd; do
       config=$(awk -v f="$f" '$1 == f { print "-c " $2 }' tests/golden/configs.txt)
-      sets=$(awk -v m="$method" '$1 == m { for (i = 2; i <= NF; ++i) printf " --set %s", $i }' tests/golden/methods.txt)
+      # The method's own: configuration files (after the sample's) and settings.
+      sets=$(awk -v m="$method" '$1 == m { for (i = 2; i <= NF; ++i) printf ($i ~ /\.json$/ ? " -c %s" : " --set %s"), $i }' tests/golden/methods.txt)
       echo "$method $f${config:+ $config}$sets"  # no trailing blank: xargs -L would join lines
     done
   done

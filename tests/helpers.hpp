@@ -82,14 +82,19 @@ struct Run {
   geograsp::Settings settings;
   geograsp::SceneResult result;
 };
-inline Run run_file(const std::string& path, const std::vector<std::string>& overrides = {},
-                    const std::string& config = "") {
+/// The configuration files (relative to the repository) apply in order, then the overrides.
+inline Run run_file(const std::string& path, const std::vector<std::string>& overrides,
+                    const std::vector<std::string>& configs) {
   Run r;
-  if (!config.empty()) geograsp::apply_config_file(r.settings, source_path(config));
+  for (const auto& c : configs) geograsp::apply_config_file(r.settings, source_path(c));
   for (const auto& o : overrides) geograsp::apply_override(r.settings, o);
   r.loaded = geograsp::read_cloud(path, {r.settings.input.max_points});
   r.result = geograsp::compute_grasps(r.loaded.cloud, geograsp::camera_frame(r.loaded, r.settings.input), r.settings);
   return r;
+}
+inline Run run_file(const std::string& path, const std::vector<std::string>& overrides = {},
+                    const std::string& config = "") {
+  return run_file(path, overrides, config.empty() ? std::vector<std::string>{} : std::vector<std::string>{config});
 }
 
 /// The PA-10's forward kinematics (T_base_flange) from its DH table, written out

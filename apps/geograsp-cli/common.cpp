@@ -24,7 +24,10 @@ namespace cli {
 using nlohmann::json;
 
 void add_settings_options(CLI::App& sub, SettingsOptions& s, const char* truth_help) {
-  sub.add_option("-c,--config", s.config_file, "JSON configuration file (see config/default.json)");
+  sub.add_option("-c,--config", s.configs,
+                 "JSON configuration file (see config/default.json); repeatable: applied in order, a later "
+                 "file's keys over an earlier one's")
+      ->allow_extra_args(false);
   if (truth_help) {
     sub.add_option("--hand", s.hand,
                    "Hand profile: allegro-left (default), allegro-right, robotiq-2f-85, robotiq-2f-140, "
@@ -38,7 +41,7 @@ void add_settings_options(CLI::App& sub, SettingsOptions& s, const char* truth_h
 
 geograsp::Settings load_settings(const SettingsOptions& opt) {
   geograsp::Settings settings;
-  if (!opt.config_file.empty()) geograsp::apply_config_file(settings, opt.config_file);
+  for (const std::string& file : opt.configs) geograsp::apply_config_file(settings, file);
   if (!opt.hand.empty()) {
     if (opt.hand.find(".json") != std::string::npos)
       geograsp::apply_config_file(settings, opt.hand);

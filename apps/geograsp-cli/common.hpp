@@ -22,7 +22,8 @@ constexpr int kExitNoGrasp = 3;  // every cloud was read, but some cloud has no 
 constexpr int kExitInterrupted = 130;
 
 struct SettingsOptions {
-  std::string config_file, hand, arm, truth;
+  std::vector<std::string> configs;  // -c, in the order given
+  std::string hand, arm, truth;
   std::vector<std::string> overrides;
 };
 

@@ -169,6 +169,28 @@ TEST_CASE("cli: --hand and --arm select presets; config --hand prints one", "[cl
   CHECK(nlohmann::json::parse(r.out)["hand"]["left"] == false);
 }
 
+TEST_CASE("cli: -c repeats, applied in order: a later file's keys over an earlier one's", "[cli]") {
+  Sandbox box;
+  box.write("a.json", R"({"grasp": {"top_k": 2}, "cluster": {"min_points": 150}})");
+  box.write("b.json", R"({"grasp": {"top_k": 4}})");
+  const std::string milk = test::sample("milk.pcd"), a = box.file("a.json"), b = box.file("b.json");
+  Result r = box.cli("grasp " + milk + " -c " + a + " -c " + b + " -q");
+  REQUIRE(r.status == 0);
+  auto doc = nlohmann::json::parse(r.out);
+  CHECK(doc["config"]["grasp"]["top_k"] == 4);
+  CHECK(doc["config"]["cluster"]["min_points"] == 150);  // a.json's key, which b.json leaves alone
+  r = box.cli("grasp " + milk + " -c " + b + " -c " + a + " --set grasp.top_k=3 -q");
+  REQUIRE(r.status == 0);
+  CHECK(nlohmann::json::parse(r.out)["config"]["grasp"]["top_k"] == 3);  // --set after every file
+  r = box.cli("grasp " + milk + " -c " + b + " -c " + a + " -q");
+  REQUIRE(r.status == 0);
+  CHECK(nlohmann::json::parse(r.out)["config"]["grasp"]["top_k"] == 2);
+  // -c takes one file: the cloud named after it is a cloud.
+  r = box.cli("grasp -c " + a + " " + milk + " -q");
+  REQUIRE(r.status == 0);
+  CHECK(nlohmann::json::parse(r.out)["input"]["path"] == milk);
+}
+
 // Issue 19: "-" reads the cloud from standard input (a pipe from a capture
 // program), with the same checks as a file.
 TEST_CASE("cli: - reads a PCD or PLY from standard input", "[cli][bad-input]") {

@@ -36,11 +36,18 @@ std::string config_for(const std::string& sample) {
   return row.empty() ? "" : row[0];
 }
 
-// The CLI's document for a sample, computed in process.
-json fresh(const std::string& sample, const std::vector<std::string>& extra = {}) {
-  std::vector<std::string> overrides = {"output.timings=false"};
-  overrides.insert(overrides.end(), extra.begin(), extra.end());
-  const test::Run run = test::run_file(test::source_path(sample), overrides, config_for(sample));
+// What a golden set is made with (tests/golden/methods.txt): configuration files, then settings.
+struct MethodSettings {
+  std::vector<std::string> configs, overrides;
+};
+
+// The CLI's document for a sample, computed in process: the sample's configuration, then the method's.
+json fresh(const std::string& sample, const MethodSettings& method = {}) {
+  std::vector<std::string> overrides = {"output.timings=false"}, configs;
+  overrides.insert(overrides.end(), method.overrides.begin(), method.overrides.end());
+  if (!config_for(sample).empty()) configs.push_back(config_for(sample));
+  configs.insert(configs.end(), method.configs.begin(), method.configs.end());
+  const test::Run run = test::run_file(test::source_path(sample), overrides, configs);
   json doc = geograsp::scene_json(run.loaded, run.result, run.settings);
   doc["input"]["path"] = sample;
   const std::string truth = geograsp::truth_path_for(test::source_path(sample));
@@ -64,11 +71,14 @@ std::vector<std::string> compare(const json& golden, const json& now) {
 }
 
 // A golden set's settings (tests/golden/methods.txt, which scripts/update-golden.sh reads too): each
-// method named explicitly, the paper's with its segmentation.
-std::vector<std::string> method_settings(const std::string& method) {
+// method named explicitly, the paper's with its segmentation (config/paper.json).
+MethodSettings method_settings(const std::string& method) {
   const std::vector<std::string> row = row_of("methods.txt", method);
-  if (row.empty()) return {"no settings for " + method + " in tests/golden/methods.txt"};  // refused by apply_override
-  return row;
+  MethodSettings out;
+  if (row.empty()) out.overrides = {"no settings for " + method + " in tests/golden/methods.txt"};  // refused
+  for (const std::string& word : row)
+    (word.size() > 5 && word.compare(word.size() - 5, 5, ".json") == 0 ? out.configs : out.overrides).push_back(word);
+  return out;
 }
 
 std::vector<std::string> golden_files() {
@@ -107,8 +117,8 @@ TEST_CASE("golden files: a changed ranking weight is caught (paper)", "[golden]"
   const std::string sample = "data/samples/scenes/clear_5.pcd";
   const json golden = json::parse(test::read_bytes(test::source_path("tests/golden/paper/scenes/clear_5.json")));
   CHECK(compare(golden, fresh(sample, method_settings("paper"))).empty());
-  std::vector<std::string> changed = method_settings("paper");
-  changed.push_back("grasp.w1=2.0");
+  MethodSettings changed = method_settings("paper");
+  changed.overrides.push_back("grasp.w1=2.0");
   const auto diffs = compare(golden, fresh(sample, changed));
   CHECK(!diffs.empty());
   bool rank_moved = false;
