@@ -78,7 +78,8 @@ add_library(geograsp::geograsp ALIAS geograsp)
 # cluster.method = lccp: PCL's LCCP, the reference segmentation, in a target of
 # its own so that the core needs no PCL. Built with the apps, the tests or the
 # Python module when PCL's segmentation module is found (GEOGRASP_LCCP=OFF
-# turns it off); not installed: the library alone never needs PCL.
+# turns it off); not installed: the library alone never needs PCL. The tests and
+# the Python module link it; the CLI loads it as a plugin (geograsp_lccp_plugin).
 # Not under the sanitizers: Eigen stops taking malloc as aligned when it sees
 # AddressSanitizer, so an instrumented binary allocates Eigen's aligned memory
 # with an offset that PCL's uninstrumented libraries do not know; with the
@@ -103,6 +104,13 @@ if(GEOGRASP_LCCP)
   target_link_libraries(geograsp_lccp PUBLIC geograsp_core PRIVATE ${PCL_LIBRARIES})
   target_compile_definitions(geograsp_lccp INTERFACE GEOGRASP_HAS_LCCP=1)
   add_library(geograsp::lccp ALIAS geograsp_lccp)
+  # The same for the CLI, which loads it only when cluster.method = lccp is asked for
+  # (lib/lccp/plugin.cpp says why): build/lib/geograsp-lccp.so, beside the static libraries.
+  add_library(geograsp_lccp_plugin MODULE lccp/plugin.cpp)
+  geograsp_part(geograsp_lccp_plugin)
+  target_link_libraries(geograsp_lccp_plugin PRIVATE geograsp_lccp)
+  set_target_properties(geograsp_lccp_plugin PROPERTIES PREFIX "" OUTPUT_NAME geograsp-lccp
+                        LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 endif()
 
 # The rest serves the apps and the tests only.

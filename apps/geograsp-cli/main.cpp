@@ -10,9 +10,6 @@
 #include "commands.hpp"
 #include "common.hpp"
 #include "geograsp/json.hpp"
-#ifdef GEOGRASP_HAS_LCCP
-#include "lccp/lccp.hpp"
-#endif
 
 int main(int argc, char** argv) {
   // Keep large blocks in the heap once freed: the next cloud (and the next
@@ -21,9 +18,6 @@ int main(int argc, char** argv) {
   // largest cloud's working set.
   mallopt(M_MMAP_THRESHOLD, 256 << 20);
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
-#ifdef GEOGRASP_HAS_LCCP
-  geograsp::register_lccp();  // cluster.method=lccp: PCL's LCCP, for comparison
-#endif
   auto logger = spdlog::stderr_color_mt("geograsp-cli");
   logger->set_pattern("%^%l%$: %v");
   spdlog::set_default_logger(logger);

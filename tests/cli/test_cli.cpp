@@ -23,8 +23,9 @@ struct Sandbox {
   const std::string& dir = tmp.path;
   std::string file(const std::string& name) const { return tmp.file(name); }
   void write(const std::string& name, const std::string& bytes) const { test::write_bytes(file(name), bytes); }
-  Result cli(const std::string& args) const {
-    const std::string cmd = std::string(GEOGRASP_CLI) + " " + args + " > " + file("stdout") + " 2> " + file("stderr");
+  Result cli(const std::string& args, const std::string& env = "") const {
+    const std::string cmd = (env.empty() ? "" : env + " ") + std::string(GEOGRASP_CLI) + " " + args + " > " +
+                            file("stdout") + " 2> " + file("stderr");
     const int raw = std::system(cmd.c_str());
     return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, read_bytes(file("stdout")), read_bytes(file("stderr"))};
   }
@@ -189,6 +190,31 @@ TEST_CASE("cli: -c repeats, applied in order: a later file's keys over an earlie
   r = box.cli("grasp -c " + a + " " + milk + " -q");
   REQUIRE(r.status == 0);
   CHECK(nlohmann::json::parse(r.out)["input"]["path"] == milk);
+}
+
+TEST_CASE("cli: PCL loads only for cluster.method=lccp, from its plugin", "[cli][lccp]") {
+  Sandbox box;
+  // The loader lists every library it opens (LD_DEBUG=files): none of PCL's for a run without lccp.
+  Result r = box.cli("grasp " + test::sample("milk.pcd") + " -q -o " + box.file("milk.json"), "LD_DEBUG=files");
+  REQUIRE(r.status == 0);
+  CHECK(r.err.find("libpcl") == std::string::npos);
+  CHECK(r.err.find("geograsp-lccp") == std::string::npos);
+  CHECK(r.err.find("libgeograsp") == std::string::npos);
+  CHECK(r.err.find("calling init") != std::string::npos);  // the listing is there
+  // A plugin that is not there: one line, exit 1.
+  r = box.cli("grasp " + test::sample("milk.pcd") + " --set cluster.method=lccp -q");
+#ifdef GEOGRASP_HAS_LCCP
+  CHECK(r.status == 0);  // built with PCL: the plugin beside the CLI
+  CHECK(nlohmann::json::parse(r.out)["objects"].size() >= 1);
+#else
+  CHECK(r.status == 1);
+  CHECK(r.err.find("lccp is not in this build") != std::string::npos);
+#endif
+  const std::string missing = box.file("none.so");
+  r = box.cli("grasp " + test::sample("milk.pcd") + " --set cluster.method=lccp -q", "GEOGRASP_LCCP_PLUGIN=" + missing);
+  CHECK(r.status == 1);
+  CHECK(lines(r.err) == 1);
+  CHECK(r.err.find(missing) != std::string::npos);
 }
 
 // Issue 19: "-" reads the cloud from standard input (a pipe from a capture
