@@ -113,6 +113,13 @@ if(GEOGRASP_LCCP)
                         LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 endif()
 
+# Loading that plugin (no PCL here): the CLI and the Python module.
+if(GEOGRASP_BUILD_APPS OR GEOGRASP_BUILD_TESTS OR GEOGRASP_PYTHON)
+  add_library(geograsp_lccp_loader STATIC lccp/loader.cpp)
+  geograsp_part(geograsp_lccp_loader)
+  target_link_libraries(geograsp_lccp_loader PUBLIC geograsp_core PRIVATE ${CMAKE_DL_LIBS})
+endif()
+
 # The rest serves the apps and the tests only.
 if(NOT (GEOGRASP_BUILD_APPS OR GEOGRASP_BUILD_TESTS OR GEOGRASP_FUZZ))
   return()

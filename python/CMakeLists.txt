@@ -14,10 +14,12 @@ set(GEOGRASP_PYTHON_EXECUTABLE ${Python_EXECUTABLE} CACHE INTERNAL "the interpre
 
 set(geograsp_py_dir ${PROJECT_BINARY_DIR}/python/geograsp)
 pybind11_add_module(_geograsp src/module.cpp)
-target_link_libraries(_geograsp PRIVATE geograsp)
-if(TARGET geograsp_lccp)  # cluster.method=lccp for scripts/segmentation_eval.py's comparison
-  target_link_libraries(_geograsp PRIVATE geograsp_lccp)
-  target_include_directories(_geograsp PRIVATE ${PROJECT_SOURCE_DIR}/lib)
+target_link_libraries(_geograsp PRIVATE geograsp geograsp_lccp_loader)
+target_include_directories(_geograsp PRIVATE ${PROJECT_SOURCE_DIR}/lib)
+# cluster.method=lccp (scripts/segmentation_eval.py's comparison): the plugin, loaded only when asked
+# for, from the package's folder (installed) or build/lib (lib/lccp/plugin.hpp).
+if(TARGET geograsp_lccp_plugin)
+  add_dependencies(_geograsp geograsp_lccp_plugin)
 endif()
 target_compile_options(_geograsp PRIVATE -Wall -Wextra)
 set_target_properties(_geograsp PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${geograsp_py_dir})
@@ -41,6 +43,9 @@ set(GEOGRASP_PYTHON_INSTALL_DIR
     "${CMAKE_INSTALL_LIBDIR}/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages"
     CACHE STRING "Where cmake --install puts the geograsp package (relative to the prefix, or absolute)")
 install(TARGETS _geograsp LIBRARY DESTINATION ${GEOGRASP_PYTHON_INSTALL_DIR}/geograsp)
+if(TARGET geograsp_lccp_plugin)
+  install(TARGETS geograsp_lccp_plugin LIBRARY DESTINATION ${GEOGRASP_PYTHON_INSTALL_DIR}/geograsp)
+endif()
 foreach(f ${geograsp_py_files})
   install(FILES ${f} DESTINATION ${GEOGRASP_PYTHON_INSTALL_DIR}/geograsp)
 endforeach()

@@ -7,10 +7,9 @@ target_include_directories(geograsp-cli PRIVATE ${PROJECT_SOURCE_DIR}/lib)
 # geograsp-synth scaling.
 target_link_libraries(geograsp-cli PRIVATE geograsp geograsp_render geograsp_eval CLI11::CLI11 spdlog::spdlog)
 target_compile_options(geograsp-cli PRIVATE -Wall -Wextra -Wpedantic)
-# cluster.method = lccp: the plugin, loaded only when asked for (lib/lccp/plugin.cpp), from
+# cluster.method = lccp: the plugin, loaded only when asked for (lib/lccp/plugin.hpp), from
 # ../lib beside this binary (GEOGRASP_LCCP_PLUGIN names another file).
-target_link_libraries(geograsp-cli PRIVATE ${CMAKE_DL_LIBS})
+target_link_libraries(geograsp-cli PRIVATE geograsp_lccp_loader)
 if(TARGET geograsp_lccp_plugin)
   add_dependencies(geograsp-cli geograsp_lccp_plugin)
-  target_compile_definitions(geograsp-cli PRIVATE GEOGRASP_LCCP_PLUGIN_BUILT=1)
 endif()

@@ -9,15 +9,12 @@
 #include <iomanip>
 #include <sstream>
 
-#include <dlfcn.h>
 #include <unistd.h>
 
 #include <climits>
 #include <cstdlib>
-#include <mutex>
 
 #include "geograsp/config.hpp"
-#include "geograsp/pipeline.hpp"
 #include "lccp/plugin.hpp"
 #include "geograsp/errors.hpp"
 #include "geograsp/frames.hpp"
@@ -48,45 +45,18 @@ void add_settings_options(CLI::App& sub, SettingsOptions& s, const char* truth_h
 
 namespace {
 
-// cluster.method = lccp: PCL's LCCP from its plugin, loaded the first time a run asks for it (linking
-// PCL into the CLI cost every run about 70 ms at start: lib/lccp/plugin.cpp). The plugin is
-// ../lib/geograsp-lccp.so from this binary, or the file GEOGRASP_LCCP_PLUGIN names.
-void load_lccp_plugin() {
-  static std::once_flag once;
-  static std::string error;
-  std::call_once(once, [] {
-    std::string path;
-    if (const char* named = std::getenv("GEOGRASP_LCCP_PLUGIN"); named && *named) {
-      path = named;
-    } else {
-      char exe[PATH_MAX];
-      const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-      if (n > 0) path = (std::filesystem::path(std::string(exe, std::size_t(n))).parent_path().parent_path() /
-                         "lib" / "geograsp-lccp.so")
-                            .string();
-    }
-#ifndef GEOGRASP_LCCP_PLUGIN_BUILT
-    if (!std::getenv("GEOGRASP_LCCP_PLUGIN")) {
-      error = "cluster.method: lccp is not in this build (geograsp-cli was built without PCL's segmentation "
-              "module: no geograsp-lccp.so; GEOGRASP_LCCP_PLUGIN may name one)";
-      return;
-    }
-#endif
-    void* plugin = path.empty() ? nullptr : dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
-    if (!plugin) {
-      const char* why = dlerror();
-      error = "cluster.method: lccp needs its plugin, which does not load: " + (why ? std::string(why) : path);
-      return;
-    }
-    using Entry = geograsp::LccpFunction (*)();
-    const auto entry = reinterpret_cast<Entry>(dlsym(plugin, geograsp::kLccpEntryPoint));
-    if (!entry) {
-      error = "cluster.method: " + path + " is not geograsp's LCCP plugin (no " + geograsp::kLccpEntryPoint + ")";
-      return;
-    }
-    geograsp::register_cluster_method("lccp", entry());
-  });
-  if (!error.empty()) throw geograsp::ConfigError(error);
+// cluster.method = lccp: PCL's LCCP from its plugin, loaded the first time a run asks for it
+// (lib/lccp/plugin.hpp): the file GEOGRASP_LCCP_PLUGIN names, or ../lib/geograsp-lccp.so from this binary.
+void load_lccp() {
+  std::vector<std::string> paths;
+  if (const char* named = std::getenv("GEOGRASP_LCCP_PLUGIN"); named && *named) paths.push_back(named);
+  char exe[PATH_MAX];
+  const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+  if (n > 0 && paths.empty())
+    paths.push_back(
+        (std::filesystem::path(std::string(exe, std::size_t(n))).parent_path().parent_path() / "lib" / "geograsp-lccp.so")
+            .string());
+  geograsp::load_lccp_plugin(paths);
 }
 
 }  // namespace
@@ -104,7 +74,7 @@ geograsp::Settings load_settings(const SettingsOptions& opt) {
   if (!opt.truth.empty()) settings.truth.file = opt.truth;  // a path may hold '='
   for (const std::string& kv : opt.overrides) geograsp::apply_override(settings, kv);
   geograsp::validate(settings);
-  if (settings.cluster.method == "lccp") load_lccp_plugin();
+  if (settings.cluster.method == "lccp") load_lccp();
   return settings;
 }
 

@@ -2,8 +2,8 @@
 // partitioning using local convexity", CVPR 2014) on its SupervoxelClustering,
 // as the reference to compare geograsp's own segmentation with. Built only when
 // PCL's segmentation module is found (target geograsp_lccp); the core library
-// needs no PCL. The Python module registers it at start; the CLI loads it as a
-// plugin (plugin.cpp) when cluster.method = lccp is asked for.
+// needs no PCL. The CLI and the Python module load it as a plugin (plugin.hpp)
+// when cluster.method = lccp is asked for; the tests link it.
 #pragma once
 
 #include <cstdint>

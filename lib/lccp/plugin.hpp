@@ -1,9 +1,10 @@
-// The LCCP plugin's entry point (lib/lccp/plugin.cpp, target geograsp_lccp_plugin): the
-// plugin's one exported symbol returns lccp_clusters. Plugin and program are built
-// together from this tree, so the types that cross are the same.
+// The LCCP plugin (lib/lccp/plugin.cpp, target geograsp_lccp_plugin, geograsp-lccp.so): its
+// one exported symbol returns lccp_clusters. Plugin and program are built together from this
+// tree, so the types that cross are the same.
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "geograsp/cloud.hpp"
@@ -15,5 +16,12 @@ using LccpFunction = std::vector<std::vector<std::uint32_t>> (*)(const std::vect
                                                                  const std::vector<std::uint32_t>& above,
                                                                  const ClusterSettings& settings);
 constexpr const char* kLccpEntryPoint = "geograsp_lccp_clusters";
+
+/// Registers cluster.method = lccp from the first of `paths` that exists (target
+/// geograsp_lccp_loader, which needs no PCL: the CLI and the Python module load PCL only
+/// when lccp is asked for, since linking it cost every start about 70 ms: plugin.cpp).
+/// Once per process; throws ConfigError ("not in this build" when no path exists, or
+/// what dlopen said) then and on every later call.
+void load_lccp_plugin(const std::vector<std::string>& paths);
 
 }  // namespace geograsp

@@ -14,10 +14,12 @@
 #include <string>
 #include <vector>
 
+#include <dlfcn.h>
+
+#include <filesystem>
+
 #include "geograsp/geograsp.hpp"
-#ifdef GEOGRASP_HAS_LCCP
-#include "lccp/lccp.hpp"
-#endif
+#include "lccp/plugin.hpp"
 
 namespace py = pybind11;
 
@@ -65,12 +67,28 @@ py::dict cloud_dict(const geograsp::LoadedCloud& in) {
   return d;
 }
 
+// cluster.method = lccp: PCL's LCCP from its plugin, loaded the first time a call asks for it
+// (lib/lccp/plugin.hpp): the file GEOGRASP_LCCP_PLUGIN names, geograsp-lccp.so beside this module
+// (installed), or build/lib/geograsp-lccp.so (this module in build/python/geograsp).
+void load_lccp() {
+  std::vector<std::string> paths;
+  if (const char* named = std::getenv("GEOGRASP_LCCP_PLUGIN"); named && *named) paths.push_back(named);
+  Dl_info self{};
+  if (paths.empty() && dladdr(reinterpret_cast<void*>(&load_lccp), &self) && self.dli_fname) {
+    const std::filesystem::path here = std::filesystem::path(self.dli_fname).parent_path();
+    paths.push_back((here / "geograsp-lccp.so").string());
+    paths.push_back((here.parent_path().parent_path() / "lib" / "geograsp-lccp.so").string());
+  }
+  geograsp::load_lccp_plugin(paths);
+}
+
 // The whole method on (N, 3) float32 points; returns the CLI's document as
 // JSON text, the per-point labels and each object's input indices.
 py::tuple compute(const Points& points, std::uint32_t width, std::uint32_t height,
                   const py::object& viewpoint, const geograsp::Settings& shared, const std::string& name,
                   const std::string& format, const std::vector<std::string>& fields) {
   const geograsp::Settings settings = shared;  // another Python thread may change the object meanwhile
+  if (settings.cluster.method == "lccp") load_lccp();
   if (points.ndim() != 2 || points.shape(1) != 3) throw geograsp::InputError(name, "points must be N x 3");
   if (points.shape(0) == 0) throw geograsp::InputError(name, "no points");
   geograsp::LoadedCloud in;  // what the JSON document says of the input; the points stay in the array
@@ -122,9 +140,6 @@ py::tuple compute(const Points& points, std::uint32_t width, std::uint32_t heigh
 
 PYBIND11_MODULE(_geograsp, m) {
   m.doc() = "geograsp's C++ core (use the geograsp package, not this module)";
-#ifdef GEOGRASP_HAS_LCCP
-  geograsp::register_lccp();  // cluster.method=lccp: PCL's LCCP, for comparison
-#endif
   // As geograsp-cli does: keep large freed blocks in the heap, so that the
   // next call reuses warm pages instead of faulting fresh ones in (5 ms of
   // page faults per 640 x 480 cloud on this machine's VM). The process keeps

@@ -4,6 +4,7 @@ import gc
 import json
 import os
 import subprocess
+import sys
 import threading
 
 import numpy as np
@@ -247,6 +248,17 @@ def test_examples(tmp_path):
     assert len(rows) == expected
     pytest.importorskip("open3d")
     ply = tmp_path / "g.ply"
-    run = subprocess.run([os.sys.executable, os.path.join(examples, "open3d_grasps.py"), str(folder / "osd_learn28.pcd"),
+    run = subprocess.run([sys.executable, os.path.join(examples, "open3d_grasps.py"), str(folder / "osd_learn28.pcd"),
                           str(ply)], check=True, capture_output=True, text=True)
     assert "width" in run.stdout and ply.stat().st_size > 0
+
+
+def test_import_loads_no_pcl():
+    # PCL's libraries (for cluster.method=lccp only) load from the plugin when a call asks for lccp;
+    # linked into the module they cost every import about 70 ms (lib/lccp/plugin.hpp).
+    env = dict(os.environ, LD_DEBUG="files")
+    run = subprocess.run([sys.executable, "-c", "import geograsp; geograsp.compute_grasps(geograsp.read_cloud(%r))"
+                          % MILK], env=env, capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr[-2000:]
+    assert "calling init" in run.stderr  # the loader's listing is there
+    assert "libpcl" not in run.stderr
