@@ -250,7 +250,7 @@ std::vector<std::vector<std::uint32_t>> split_cluster(const std::vector<Vec3>& p
   };
   const std::size_t min_points = std::size_t(std::max<std::int64_t>(1, s.min_points));
   std::vector<Vec3> raw(cells, Vec3::Zero()), normal(cells, Vec3::Zero());
-  std::vector<char> boundary(cells, 0), placed(cells, 0);
+  std::vector<char> boundary(cells, 0);
   std::vector<std::uint32_t> size(cells, 0);  // by root
   DisjointSets sets(cells);
 
@@ -348,24 +348,36 @@ std::vector<std::vector<std::uint32_t>> split_cluster(const std::vector<Vec3>& p
       if (j >= 0 && !boundary[std::size_t(j)] && joined(i, j)) sets.unite(i, std::uint32_t(j));
     }
   }
-  // Boundary cells join the region next to them, growing out from the regions.
-  std::vector<std::uint32_t> frontier, next;
+  // Boundary cells join the region next to them, growing out from the regions a ring at a time. Each
+  // joins the set of its lowest-numbered neighbour in the ring before that it is depth-continuous with:
+  // what visiting that ring's cells in order and claiming their unplaced neighbours gives, found from
+  // the few unplaced cells instead of from every cell of the ring.
+  std::vector<std::uint32_t> ring_of(cells, 0);  // the ring a cell was placed in (1: the regions), 0: none yet
+  std::vector<std::uint32_t> pending;            // the boundary cells not placed yet
   for (std::uint32_t i : c)
-    if (!boundary[i]) placed[i] = 1, frontier.push_back(i);
-  while (!frontier.empty()) {
-    next.clear();
-    for (std::uint32_t i : frontier) {
-      const int cu = column(i), cv = row(i);
+    if (boundary[i])
+      pending.push_back(i);
+    else
+      ring_of[i] = 1;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> claims;  // (cell, the neighbour it joins)
+  for (std::uint32_t ring = 1; !pending.empty(); ++ring) {
+    claims.clear();
+    std::size_t still = 0;
+    for (std::uint32_t j : pending) {
+      const int cu = column(j), cv = row(j);
+      std::int64_t by = -1;
       for (const auto& dir : kFourNeighbours) {
-        const std::int64_t j = same(i, cu, cv, dir[0], dir[1]);
-        if (j < 0 || placed[std::size_t(j)] || !joined(i, j)) continue;
-        placed[std::size_t(j)] = 1;
-        sets.unite(sets.find(i), std::uint32_t(j));
-        next.push_back(std::uint32_t(j));
+        const std::int64_t i = same(j, cu, cv, dir[0], dir[1]);
+        if (i >= 0 && ring_of[std::size_t(i)] == ring && (by < 0 || i < by) && joined(std::uint32_t(i), j)) by = i;
       }
+      if (by >= 0)
+        claims.emplace_back(j, std::uint32_t(by));
+      else
+        pending[still++] = j;
     }
-    std::sort(next.begin(), next.end());
-    frontier.swap(next);
+    if (claims.empty()) break;
+    pending.resize(still);
+    for (const auto& [j, i] : claims) ring_of[j] = ring + 1, sets.unite(sets.find(i), j);
   }
   // Small regions join the neighbour they touch most (same cluster, depth-continuous), smallest first.
   std::vector<std::uint32_t> root_of(c.size());
