@@ -54,6 +54,8 @@ struct Patch {
   std::uint32_t pixel(std::uint32_t c) const {
     return std::uint32_t(v0 + int(c) / w) * width + std::uint32_t(u0 + int(c) % w);
   }
+  int column(std::uint32_t c) const { return int(c % std::uint32_t(w)); }
+  int row(std::uint32_t c) const { return int(c / std::uint32_t(w)); }
   // The cell du, dv from cell c = (cu, cv) when it is in the cluster, or -1.
   std::int64_t same(std::uint32_t c, int cu, int cv, int du, int dv) const {
     if (cu + du < 0 || cv + dv < 0 || cu + du >= w || cv + dv >= h) return -1;
@@ -149,7 +151,7 @@ void rejoin_unsupported(const std::vector<Vec3>& pts, std::uint32_t height, cons
       };
       bool touches = false;
       for (std::uint32_t i : px) {
-        const int cu = int(i % std::uint32_t(patch.w)), cv = int(i / std::uint32_t(patch.w));
+        const int cu = patch.column(i), cv = patch.row(i);
         for (const auto& dir : kFourNeighbours) {
           const std::int64_t j = patch.same(i, cu, cv, dir[0], dir[1]);
           if (j < 0 || piece(std::size_t(j)) == k) continue;
@@ -178,14 +180,14 @@ void rejoin_unsupported(const std::vector<Vec3>& pts, std::uint32_t height, cons
       // Each column's lowest cell, and what the view meets below it.
       std::vector<std::int64_t> bottom(std::size_t(patch.w), -1);
       for (std::uint32_t i : px) {
-        std::int64_t& b = bottom[i % std::uint32_t(patch.w)];
+        std::int64_t& b = bottom[std::size_t(patch.column(i))];
         b = std::max(b, std::int64_t(i));
       }
       std::size_t open = 0, seen = 0;
       for (std::int64_t b : bottom) {
         if (b < 0) continue;
         const Vec3& pb = patch.p[std::size_t(b)];
-        const int cu = int(b % patch.w), cv = int(b / patch.w), v = patch.v0 + cv;
+        const int cu = patch.column(std::uint32_t(b)), cv = patch.row(std::uint32_t(b)), v = patch.v0 + cv;
         for (int step = 1; step <= 3 && v + step < H; ++step) {
           const std::size_t j = std::size_t(v + step) * patch.width + std::size_t(patch.u0 + cu);
           const Vec3& pj = pts[j];
@@ -240,23 +242,29 @@ std::vector<std::vector<std::uint32_t>> split_cluster(const std::vector<Vec3>& p
   const std::vector<std::uint32_t>& c = patch.cells;
   const std::vector<Vec3>& p = patch.p;
   const std::size_t cells = patch.in.size();
-  auto same = [&](std::uint32_t i, int cu, int cv, int du, int dv) { return patch.same(i, cu, cv, du, dv); };
-  const auto column = [&](std::uint32_t i) { return int(i % std::uint32_t(patch.w)); };
-  const auto row = [&](std::uint32_t i) { return int(i / std::uint32_t(patch.w)); };
+  const auto same = [&](std::uint32_t i, int cu, int cv, int du, int dv) { return patch.same(i, cu, cv, du, dv); };
+  const auto column = [&](std::uint32_t i) { return patch.column(i); };
+  const auto row = [&](std::uint32_t i) { return patch.row(i); };
   const int step = 1, r = int(s.normal_window_px) / 2, k = int(s.normal_step_px);
   const float cos_max = float(std::cos(s.concavity_rad)), tol2 = float(s.tolerance_m * s.tolerance_m);
   auto joined = [&](std::uint32_t i, std::int64_t j) {
     return j >= 0 && (p[i] - p[std::size_t(j)]).squaredNorm() <= tol2;
   };
   const std::size_t min_points = std::size_t(std::max<std::int64_t>(1, s.min_points));
-  std::vector<Vec3> raw(cells, Vec3::Zero()), normal(cells, Vec3::Zero());
+  std::vector<Vec3> normal(cells, Vec3::Zero());
   std::vector<char> boundary(cells, 0);
   std::vector<std::uint32_t> size(cells, 0);  // by root
   DisjointSets sets(cells);
 
-  // Normals: central differences across one pixel, averaged over a window.
+  // Normals: central differences across one pixel (raw), averaged over a window. The raw normals go
+  // straight into zero-padded planes, one per coordinate, which the window's sums read.
+  const int W = patch.w, Hh = patch.h, pw = W + 2 * r;
+  const std::size_t plane = std::size_t(pw) * std::size_t(Hh + 2 * r);
+  std::vector<float> padded(3 * plane, 0.0f);                        // raw x, y, z planes
+  std::vector<int> lo(std::size_t(Hh), W), hi(std::size_t(Hh), -1);  // each row's first and last cell
   for (std::uint32_t i : c) {
     const int cu = column(i), cv = row(i);
+    lo[std::size_t(cv)] = std::min(lo[std::size_t(cv)], cu), hi[std::size_t(cv)] = std::max(hi[std::size_t(cv)], cu);
     const std::int64_t a = same(i, cu, cv, step, 0), b = same(i, cu, cv, -step, 0), d = same(i, cu, cv, 0, step),
                        e = same(i, cu, cv, 0, -step);
     const Vec3 dx = (a >= 0 ? p[std::size_t(a)] : p[i]) - (b >= 0 ? p[std::size_t(b)] : p[i]);
@@ -265,22 +273,14 @@ std::vector<std::vector<std::uint32_t>> split_cluster(const std::vector<Vec3>& p
     Vec3 across = dx.cross(dy);
     if (!(across.squaredNorm() > 0)) continue;
     across.normalize();
-    raw[i] = across.dot(p[i]) > 0 ? Vec3(-across) : across;  // towards the camera
-  }
-  // The window's sums, a row of cells at a time over a zero-padded copy of the raw normals, one
-  // coordinate at a time, in loops the compiler vectorizes: each cell adds the same terms in the same
-  // order as a loop over its own window (rows, then columns). Cells outside the cluster add +0, which
-  // changes no sum (one that starts at +0 is never -0).
-  const int W = patch.w, Hh = patch.h, pw = W + 2 * r;
-  const std::size_t plane = std::size_t(pw) * std::size_t(Hh + 2 * r);
-  std::vector<float> padded(3 * plane, 0.0f);                        // x, y, z planes
-  std::vector<int> lo(std::size_t(Hh), W), hi(std::size_t(Hh), -1);  // each row's first and last cell
-  for (std::uint32_t i : c) {
-    const int cu = column(i), cv = row(i);
+    const Vec3 raw = across.dot(p[i]) > 0 ? Vec3(-across) : across;  // towards the camera
     const std::size_t at = std::size_t(cv + r) * std::size_t(pw) + std::size_t(cu + r);
-    for (int d = 0; d < 3; ++d) padded[std::size_t(d) * plane + at] = raw[i][d];
-    lo[std::size_t(cv)] = std::min(lo[std::size_t(cv)], cu), hi[std::size_t(cv)] = std::max(hi[std::size_t(cv)], cu);
+    for (int k3 = 0; k3 < 3; ++k3) padded[std::size_t(k3) * plane + at] = raw[k3];
   }
+  // The window's sums, a row of cells at a time over the padded planes, one coordinate at a time, in
+  // loops the compiler vectorizes: each cell adds the same terms in the same order as a loop over its
+  // own window (rows, then columns). Cells outside the cluster, and cells without a raw normal, add +0,
+  // which changes no sum (one that starts at +0 is never -0).
   std::vector<float> sums(3 * std::size_t(W));
   for (int cv = 0; cv < Hh; ++cv) {
     const int a = lo[std::size_t(cv)], n_row = hi[std::size_t(cv)] - a + 1;
