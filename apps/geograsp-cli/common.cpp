@@ -4,15 +4,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <climits>
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <sstream>
 
 #include <unistd.h>
-
-#include <climits>
-#include <cstdlib>
 
 #include "geograsp/config.hpp"
 #include "lccp/plugin.hpp"
@@ -46,13 +44,12 @@ void add_settings_options(CLI::App& sub, SettingsOptions& s, const char* truth_h
 namespace {
 
 // cluster.method = lccp: PCL's LCCP from its plugin, loaded the first time a run asks for it
-// (lib/lccp/plugin.hpp): the file GEOGRASP_LCCP_PLUGIN names, or ../lib/geograsp-lccp.so from this binary.
+// (lib/lccp/plugin.hpp): ../lib/geograsp-lccp.so from this binary (or GEOGRASP_LCCP_PLUGIN's file).
 void load_lccp() {
   std::vector<std::string> paths;
-  if (const char* named = std::getenv("GEOGRASP_LCCP_PLUGIN"); named && *named) paths.push_back(named);
   char exe[PATH_MAX];
   const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-  if (n > 0 && paths.empty())
+  if (n > 0)
     paths.push_back(
         (std::filesystem::path(std::string(exe, std::size_t(n))).parent_path().parent_path() / "lib" / "geograsp-lccp.so")
             .string());

@@ -2,6 +2,7 @@
 
 #include <dlfcn.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <mutex>
 
@@ -10,10 +11,12 @@
 
 namespace geograsp {
 
-void load_lccp_plugin(const std::vector<std::string>& paths) {
+void load_lccp_plugin(const std::vector<std::string>& usual_paths) {
   static std::once_flag once;
   static std::string error;
   std::call_once(once, [&] {
+    std::vector<std::string> paths = usual_paths;
+    if (const char* named = std::getenv("GEOGRASP_LCCP_PLUGIN"); named && *named) paths = {named};
     std::string tried;
     for (const std::string& path : paths) {
       std::error_code ec;

@@ -68,13 +68,12 @@ py::dict cloud_dict(const geograsp::LoadedCloud& in) {
 }
 
 // cluster.method = lccp: PCL's LCCP from its plugin, loaded the first time a call asks for it
-// (lib/lccp/plugin.hpp): the file GEOGRASP_LCCP_PLUGIN names, geograsp-lccp.so beside this module
-// (installed), or build/lib/geograsp-lccp.so (this module in build/python/geograsp).
+// (lib/lccp/plugin.hpp): geograsp-lccp.so beside this module (installed), or build/lib/geograsp-lccp.so
+// (this module in build/python/geograsp); or GEOGRASP_LCCP_PLUGIN's file.
 void load_lccp() {
   std::vector<std::string> paths;
-  if (const char* named = std::getenv("GEOGRASP_LCCP_PLUGIN"); named && *named) paths.push_back(named);
   Dl_info self{};
-  if (paths.empty() && dladdr(reinterpret_cast<void*>(&load_lccp), &self) && self.dli_fname) {
+  if (dladdr(reinterpret_cast<void*>(&load_lccp), &self) && self.dli_fname) {
     const std::filesystem::path here = std::filesystem::path(self.dli_fname).parent_path();
     paths.push_back((here / "geograsp-lccp.so").string());
     paths.push_back((here.parent_path().parent_path() / "lib" / "geograsp-lccp.so").string());
