@@ -3,6 +3,7 @@
 
 Usage: segmentation_eval.py FOLDER [-c CONFIG.json] [--set key=value]... [--methods euclidean,convex,lccp]
            [--min-iou 0.5] [--table-labels 1-9] [--object-min-label 20] [--json OUT.json] [--per-scene]
+           [--every N] [--object-points LO-HI]
 
 Every PCD or PLY file in FOLDER with a `label` field is run through geograsp
 (the Python module: build with -DGEOGRASP_PYTHON=ON, then PYTHONPATH=build/python,
@@ -17,6 +18,11 @@ A labelled object is
   split    when not, and predicted objects hold at least half of its points
            between them (none enough alone);
   missed   otherwise (mostly table, or no object).
+--every N reads organized clouds at every Nth row and column (from the first):
+a sensor of 1/N the resolution, whose objects keep about 1/N^2 of their points
+(unorganized clouds are skipped, named on stderr). --object-points LO-HI counts
+only the labelled objects of LO to HI points (after --every); the others still
+count as what a predicted object merges. Together they measure small objects.
 Prints one line per scene with --per-scene, then the totals; --json writes both.
 --methods runs each cluster.method on every scene (read once) and prints the
 methods side by side: matched, merged, split, missed, and the time per scene
@@ -41,8 +47,10 @@ def parse_range(text: str):
     return int(lo), int(hi or lo)
 
 
-def score_scene(truth: np.ndarray, predicted: np.ndarray, min_iou: float, object_min_label: int):
-    """Counts for one scene; truth and predicted are per-point label arrays of equal length."""
+def score_scene(truth: np.ndarray, predicted: np.ndarray, min_iou: float, object_min_label: int,
+                object_points=None):
+    """Counts for one scene; truth and predicted are per-point label arrays of equal length.
+    object_points: (lo, hi) to count only the labelled objects of lo..hi points."""
     truth = truth.reshape(-1).astype(np.int64)
     predicted = predicted.reshape(-1).astype(np.int64)
     ids = [int(t) for t in np.unique(truth) if t >= object_min_label]
@@ -55,9 +63,10 @@ def score_scene(truth: np.ndarray, predicted: np.ndarray, min_iou: float, object
         p, n = np.unique(predicted[in_t & on_object], return_counts=True)
         overlap[t] = {int(a): int(b) for a, b in zip(p, n)}
     sizes = {t: int(np.count_nonzero(truth == t)) for t in ids}
-    counts = {"objects": len(ids), "matched": 0, "merged": 0, "split": 0, "missed": 0,
+    counted = [t for t in ids if object_points is None or object_points[0] <= sizes[t] <= object_points[1]]
+    counts = {"objects": len(counted), "matched": 0, "merged": 0, "split": 0, "missed": 0,
               "predicted": len(pred_sizes)}
-    for t in ids:
+    for t in counted:
         best_iou = 0.0
         for p, both in overlap[t].items():
             best_iou = max(best_iou, both / float(sizes[t] + pred_sizes[p] - both))
@@ -116,7 +125,19 @@ def main() -> int:
     ap.add_argument("--json", help="write the per-scene and total counts here")
     ap.add_argument("--per-scene", action="store_true")
     ap.add_argument("--methods", help="comma-separated cluster.method values to run side by side")
+    ap.add_argument("--every", type=int, default=1, metavar="N",
+                    help="organized clouds at every Nth row and column (a sensor of 1/N the resolution)")
+    ap.add_argument("--object-points", metavar="LO-HI",
+                    help="count only the labelled objects of LO to HI points (e.g. 200-350)")
     a = ap.parse_args()
+    try:
+        object_points = parse_range(a.object_points) if a.object_points else None
+    except ValueError:
+        print(f"segmentation_eval: --object-points {a.object_points}: expected LO-HI", file=sys.stderr)
+        return 2
+    if a.every < 1:
+        print(f"segmentation_eval: --every {a.every}: expected 1 or more", file=sys.stderr)
+        return 2
 
     import geograsp  # after argparse: --help works without the module
 
@@ -147,6 +168,15 @@ def main() -> int:
             continue
         if cloud.labels is None:
             continue
+        if a.every > 1:
+            if not cloud.organized:
+                print(f"segmentation_eval: {path}: not organized; --every needs rows and columns, skipped",
+                      file=sys.stderr)
+                continue
+            n = a.every
+            cloud = geograsp.Cloud(points=np.ascontiguousarray(cloud.points[::n, ::n]),
+                                   labels=np.ascontiguousarray(cloud.labels[::n, ::n]), frame=cloud.frame,
+                                   viewpoint=cloud.viewpoint, path=cloud.path, format=cloud.format)
         for m in methods:
             try:
                 t0 = time.perf_counter()
@@ -156,7 +186,7 @@ def main() -> int:
                 print(f"segmentation_eval: {path}: {e}", file=sys.stderr)
                 failed += 1
                 continue
-            c = score_scene(cloud.labels, result.labels, a.min_iou, a.object_min_label)
+            c = score_scene(cloud.labels, result.labels, a.min_iou, a.object_min_label, object_points)
             c["clusters_ms"] = round(result.timings_ms.get("clusters", 0.0), 3)
             clusters_ms[m] += c["clusters_ms"]
             scenes[m].append({"file": name, **c})
@@ -183,7 +213,7 @@ def main() -> int:
                     "clusters_ms_per_scene": clusters_ms[m] / max(len(scenes[m]), 1),
                     "ms_per_scene": 1000 * seconds[m] / max(len(scenes[m]), 1)}
         doc = {"schema": "geograsp-segmentation-eval/1", "folder": a.folder, "min_iou": a.min_iou,
-               "settings": a.set}
+               "settings": a.set, "every": a.every, "object_points": list(object_points) if object_points else None}
         if methods == [None]:
             doc.update(block(None))
         else:

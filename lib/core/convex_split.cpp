@@ -441,12 +441,18 @@ std::vector<std::vector<std::uint32_t>> split_concave(const std::vector<Vec3>& p
   detail::parallel_for(clusters.size(), threads, [&](std::size_t ci) {
     pieces[ci] = split_cluster(pts, width, height, clusters[ci], s, support);
   });
-  // Regions as clusters, sizes as euclidean_clusters', largest first, ties by first index.
+  // Regions as clusters, sizes as euclidean_clusters', largest first, ties by first index. A cluster
+  // whose pieces are all too small stays whole: the split never loses an object the clusters found.
+  const auto fits = [&](const std::vector<std::uint32_t>& c) {
+    return std::int64_t(c.size()) >= s.min_points && std::int64_t(c.size()) <= s.max_points;
+  };
   std::vector<std::vector<std::uint32_t>> out;
-  for (auto& of_cluster : pieces)
-    for (auto& piece : of_cluster)
-      if (std::int64_t(piece.size()) >= s.min_points && std::int64_t(piece.size()) <= s.max_points)
-        out.push_back(std::move(piece));
+  for (std::size_t ci = 0; ci < clusters.size(); ++ci) {
+    const std::size_t before = out.size();
+    for (auto& piece : pieces[ci])
+      if (fits(piece)) out.push_back(std::move(piece));
+    if (out.size() == before && fits(clusters[ci])) out.push_back(clusters[ci]);
+  }
   order_largest_first(out);
   return out;
 }

@@ -8,7 +8,8 @@
 // `concavity_rad` and turn towards each other; boundary pixels split the
 // cluster's pixels into regions (4-connected, depth-continuous), and join the
 // region next to them afterwards. Regions below min_points join the neighbour
-// they touch most. Given the table (`Support`), pieces that cannot stand alone
+// they touch most; a cluster whose pieces all stay below it is kept whole (the
+// split never loses an object the clusters found). Given the table (`Support`), pieces that cannot stand alone
 // join a piece they touch again (up to three passes): one resting on a piece
 // whose top is no face parallel to the table (cluster.top_face_rad,
 // top_face_share: a figure's head on its body; objects stand on faces), and

@@ -127,3 +127,44 @@ def test_a_configuration_file_reaches_the_method(tmp_path, capsys, monkeypatch):
     monkeypatch.setattr("sys.argv", ["segmentation_eval.py", str(tmp_path), "-c", str(tmp_path / "none.json")])
     assert seg.main() == 2
     assert "none.json" in capsys.readouterr().err
+
+
+def test_object_points_counts_only_objects_of_that_size():
+    # 20: 100 points, in an object that also holds half of 21 (IoU 0.4: merged); 21: 300 points, the
+    # other half alone in an object (IoU 0.5: matched).
+    truth = np.repeat([20, 21, 1], [100, 300, 100])
+    pred = np.zeros_like(truth)
+    pred[0:250] = 2
+    pred[250:400] = 3
+    assert seg.score_scene(truth, pred, 0.5, 20) == {"objects": 2, "matched": 1, "merged": 1, "split": 0,
+                                                     "missed": 0, "predicted": 2}
+    # Only 20 counts at 50-150 points (21, not counted, still makes it a merge); only 21 at 200-350.
+    c = seg.score_scene(truth, pred, 0.5, 20, (50, 150))
+    assert c["objects"] == 1 and c["matched"] == 0 and c["merged"] == 1
+    c = seg.score_scene(truth, pred, 0.5, 20, (200, 350))
+    assert c["objects"] == 1 and c["matched"] == 1 and c["merged"] == 0
+    assert seg.score_scene(truth, pred, 0.5, 20, (1000, 2000))["objects"] == 0
+
+
+def test_every_reads_organized_clouds_at_a_lower_resolution(tmp_path, capsys, monkeypatch):
+    real = os.path.join(ROOT, "data", "samples", "real")
+    shutil.copy(os.path.join(real, "osd_learn27_quarter.pcd"), tmp_path / "q.pcd")
+    shutil.copy(os.path.join(real, "milk.pcd"), tmp_path / "milk.pcd")  # unorganized, unlabelled: skipped
+    import json
+    out = tmp_path / "eval.json"
+    counts = {}
+    for n in (1, 2):
+        monkeypatch.setattr("sys.argv", ["segmentation_eval.py", str(tmp_path), "--every", str(n), "--json", str(out),
+                                         "--object-points", "100-100000"])
+        assert seg.main() == 0
+        d = json.load(open(out))
+        assert d["every"] == n and d["object_points"] == [100, 100000]
+        counts[n] = d["total"]
+    # At 160 x 120 the two labelled objects of 100 points or more (1440 and 245) are both found; at 80 x 60
+    # the smaller keeps about 60 points, below the range, and the larger about 360.
+    assert counts[1]["objects"] == 2 and counts[1]["matched"] == 2
+    assert counts[2]["objects"] == 1
+    monkeypatch.setattr("sys.argv", ["segmentation_eval.py", str(tmp_path), "--every", "0"])
+    assert seg.main() == 2
+    monkeypatch.setattr("sys.argv", ["segmentation_eval.py", str(tmp_path), "--object-points", "a-b"])
+    assert seg.main() == 2

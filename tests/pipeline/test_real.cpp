@@ -102,6 +102,30 @@ TEST_CASE("the OSD scenes with cluster.method = convex: the stacked and touching
   }
 }
 
+TEST_CASE("a small object of 200-350 points is kept by every method: the split never loses an object", "[real]") {
+  // osd_learn27 at a quarter of its resolution (every 4th row and column, 160 x 120): the left part of
+  // the box half hidden behind the other (OSD label 30) keeps 245 points, 235 of them above the table.
+  // The split cuts it into pieces each below cluster.min_points, which the split used to drop, losing
+  // the object; a cluster whose pieces are all too small now stays whole. (The hidden box's right part,
+  // label 31, 49 points, is below min_points for every method.)
+  for (const char* method : {"euclidean", "convex"}) {
+    INFO(method);
+    const test::Run r = test::run_file(test::sample("osd_learn27_quarter.pcd"), {std::string("cluster.method=") + method});
+    const auto& labels = r.loaded.cloud.labels;
+    std::map<std::uint32_t, std::size_t> size;
+    for (std::uint32_t l : labels) size[l] += l >= 20;
+    REQUIRE(size.at(30) >= 200);
+    REQUIRE(size.at(30) <= 350);
+    const auto best = test::best_iou_per_label(labels, r.result.objects, 20);
+    for (const auto& [label, iou] : best) {
+      if (size.at(label) < 200) continue;
+      INFO("OSD object " << label << ", " << size.at(label) << " points");
+      CHECK(iou >= 0.5);
+    }
+    CHECK(r.result.objects.size() == 2);
+  }
+}
+
 namespace {
 
 // The share of the largest Euclidean object's points that the convex object holding most of them holds.
