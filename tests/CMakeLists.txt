@@ -45,7 +45,10 @@ add_dependencies(geograsp_tests geograsp-cli geograsp-synth)
 if(TARGET geograsp_lccp)  # cluster.method=lccp (not in the sanitizer build: lib/CMakeLists.txt)
   target_link_libraries(geograsp_tests PRIVATE geograsp_lccp)
 endif()
+# -w NoTests: a ctest entry that matches no test case fails (exit 2) instead of passing having run nothing
+# (a ';' in a test's name splits it, as a CMake list, into names that match none).
 catch_discover_tests(geograsp_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+  EXTRA_ARGS -w NoTests
   PROPERTIES TIMEOUT 300)  # a hang fails instead of stalling CI
 
 # The JSON output against docs/output-schema.json (python3-jsonschema, Debian).

@@ -157,13 +157,18 @@ bool same_object(const json& a, const json& b, double margin) {
   return in_box(a, cb, margin) && in_box(b, ca, margin);
 }
 
-// Golden object k -> new object index (-1: none). By id first, then by box overlap, nearest centroid.
+// Golden object k -> new object index (-1: none). By id first where the centroids are within the margin,
+// then by box overlap, nearest centroid. (Boxes alone would pair two touching objects whose boxes hold
+// each other's centroids when the segmentation renumbered them.)
 std::vector<int> match_objects(const json& golden, const json& now, double margin) {
   std::vector<int> match(golden.size(), -1);
   std::vector<bool> taken(now.size(), false);
+  const auto near = [&](const json& a, const json& b) {
+    return (vec(a.value("centroid", json())) - vec(b.value("centroid", json()))).norm() <= margin;
+  };
   for (std::size_t g = 0; g < golden.size(); ++g)
     for (std::size_t n = 0; n < now.size(); ++n)
-      if (!taken[n] && golden[g].value("id", -1) == now[n].value("id", -2) && same_object(golden[g], now[n], margin)) {
+      if (!taken[n] && golden[g].value("id", -1) == now[n].value("id", -2) && near(golden[g], now[n])) {
         match[g] = int(n), taken[n] = true;
         break;
       }

@@ -139,7 +139,7 @@ TEST_CASE("cli: same input, same bytes out", "[cli][determinism]") {
   CHECK(a.out.find("timings_ms") == std::string::npos);
 }
 
-TEST_CASE("cli: --hand and --arm select presets; config --hand prints one", "[cli][hand]") {
+TEST_CASE("cli: --hand and --arm select presets, and config --hand prints one", "[cli][hand]") {
   Sandbox box;
   Result r = box.cli("grasp " + test::sample("milk.pcd") + " --hand robotiq-2f-85 --arm pa10-mhi -q");
   REQUIRE(r.status == 0);

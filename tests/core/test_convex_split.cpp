@@ -50,7 +50,7 @@ Found segment(const std::vector<synth::Shape>& shapes, const std::string& method
 
 }  // namespace
 
-TEST_CASE("convex split: two boxes touching side by side come apart; Euclidean clusters keep them one", "[clusters]") {
+TEST_CASE("convex split: two boxes touching side by side come apart, where Euclidean clusters keep them one", "[clusters]") {
   // A 6 x 6 x 12 cm box and a 6 x 6 x 8 cm one, side by side, touching, the second 2 cm further back,
   // left of the camera: the first one's right face meets the second one's front in a valley.
   const std::vector<synth::Shape> shapes = {box_at({0.06, 0.06, 0.12}, {-0.13, 0, 0}),
@@ -78,7 +78,7 @@ TEST_CASE("convex split: a box standing on a larger box, set back, comes apart",
   CHECK(segment(shapes, "euclidean").objects == 1);
 }
 
-TEST_CASE("convex split: a ball on a ball (a snowman) is one object; a box on a box's top face is two", "[clusters]") {
+TEST_CASE("convex split: a ball on a ball (a snowman) is one object, a box on a box's top face two", "[clusters]") {
   // The upper ball sinks 1 cm into the lower one: the split cuts at the waist, and the upper piece
   // rests on a top with no face parallel to the table, so it joins. The box above rests on a face.
   synth::Shape lower = test::resting(synth::ShapeKind::ellipsoid, {0.08, 0.08, 0.08}, 0, 0);
@@ -91,7 +91,7 @@ TEST_CASE("convex split: a ball on a ball (a snowman) is one object; a box on a 
   CHECK(segment(boxes, "convex").objects == 2);
 }
 
-TEST_CASE("convex split: the bundled Olaf and Horn standing stay whole; cut at their waists without the face rule",
+TEST_CASE("convex split: the bundled Olaf and Horn standing stay whole, and are cut at their waists without the face rule",
           "[clusters]") {
   for (const char* name : {"olaf_standing", "horn_standing"}) {
     INFO(name);

@@ -76,7 +76,7 @@ TEST_CASE("shadows: overlap and the gap between two convex polygons", "[clusters
   CHECK(polygon_moments(shadow).area == Approx(0.1 * 0.05).epsilon(0.02));
 }
 
-TEST_CASE("join_by_shadows: parts whose shadows meet join; stacked objects and distant ones stay apart", "[clusters]") {
+TEST_CASE("join_by_shadows: parts whose shadows meet join, stacked objects and distant ones stay apart", "[clusters]") {
   std::vector<Vec3> points;
   // A body (top 6 cm high) and, beyond it, its legs (3 cm high), whose shadow starts 3 mm further on: in the
   // view the body hides where they join, and 3 cm separate their points. One object.

@@ -72,7 +72,7 @@ TEST_CASE("compare: equal documents, and tolerances by kind", "[compare]") {
   CHECK(c.differences[1].kind == "m");
 }
 
-TEST_CASE("compare: objects by id, else by their boxes; ignored fields", "[compare]") {
+TEST_CASE("compare: objects by id, else by their boxes, and ignored fields", "[compare]") {
   const json g = golden_doc();
   REQUIRE(g["objects"].size() >= 3);
   // The segmentation numbered the objects differently: same objects, reversed ids.
@@ -116,7 +116,7 @@ TEST_CASE("compare: batch records by path, then by index", "[compare]") {
   CHECK(c.clouds_differing == 1);
 }
 
-TEST_CASE("cli compare: exit 0 equal, 1 differ, 2 bad input; json report", "[compare][cli]") {
+TEST_CASE("cli compare: exit 0 equal, 1 differ, 2 bad input, and a json report", "[compare][cli]") {
   test::TempDir tmp;
   const std::string golden = test::source_path("tests/golden/completed/real/osd_learn33.json");
   const std::string cloud = test::source_path("data/samples/real/osd_learn33.pcd");

@@ -63,7 +63,7 @@ TEST_CASE("truth: along a box's front face fails", "[truth]") {
   CHECK_FALSE(c.holds(1.2));
 }
 
-TEST_CASE("truth: across a cylinder through its axis holds; 0.6 r in front needs more friction", "[truth]") {
+TEST_CASE("truth: across a cylinder through its axis holds, 0.6 r in front needs more friction", "[truth]") {
   const TrueObject cyl = object(ShapeKind::cylinder, {0.08, 0.08, 0.10});  // r = 4 cm, standing
   const Closing through = close(cyl, {-0.04, 0, 0}, {0.04, 0, 0});
   REQUIRE(through.min_mu);

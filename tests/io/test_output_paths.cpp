@@ -72,7 +72,7 @@ TEST_CASE("output: a regular file is replaced atomically and keeps its mode", "[
   CHECK(std::system(("test $(ls -A " + tmp.path + " | wc -l) -eq 1").c_str()) == 0);
 }
 
-TEST_CASE("output: a symlink is written through; the link stays a link", "[io][output]") {
+TEST_CASE("output: a symlink is written through, and the link stays a link", "[io][output]") {
   test::TempDir tmp;
   test::write_bytes(tmp.file("target.json"), "old");
   REQUIRE(::symlink("target.json", tmp.file("link.json").c_str()) == 0);  // relative, as users make them
