@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include "kernels/disjoint_sets.hpp"
@@ -18,7 +19,8 @@ using detail::DisjointSets;
 
 std::vector<std::vector<std::uint32_t>> euclidean_clusters(const std::vector<Vec3>& points,
                                                            const std::vector<std::uint32_t>& candidates,
-                                                           const ClusterSettings& s, int threads) {
+                                                           const ClusterSettings& s, int threads,
+                                                           std::uint32_t image_width) {
   std::vector<std::vector<std::uint32_t>> clusters;
   if (candidates.empty()) return clusters;
   const float tol = float(s.tolerance_m);
@@ -68,11 +70,21 @@ std::vector<std::vector<std::uint32_t>> euclidean_clusters(const std::vector<Vec
   // Join neighbouring cells with a pair of points within the tolerance; with
   // threads, each takes a contiguous share of the cells with its own sets, and
   // the shares' sets are merged: the components are the same.
+  // The cells are visited column by column (the grid's column order), so each column's neighbour
+  // columns are looked up once for all its cells.
   const auto join = [&](std::size_t first, std::size_t last, DisjointSets& sets) {
-    for (std::size_t a = first; a < last; ++a) {
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> near(offsets.size());  // this column's neighbours
+    std::int64_t at_x = std::numeric_limits<std::int64_t>::min(), at_y = 0;
+    for (std::size_t k0 = first; k0 < last; ++k0) {
+      const std::size_t a = grid.column_cell(std::uint32_t(k0));
       const auto& ca = grid.cell_coords(a);
-      for (const ColumnOffset& o : offsets) {
-        const auto [column_begin, column_end] = grid.column(ca[0] + o.dx, ca[1] + o.dy);
+      if (ca[0] != at_x || ca[1] != at_y) {
+        at_x = ca[0], at_y = ca[1];
+        for (std::size_t q = 0; q < offsets.size(); ++q) near[q] = grid.column(ca[0] + offsets[q].dx, ca[1] + offsets[q].dy);
+      }
+      for (std::size_t q = 0; q < offsets.size(); ++q) {
+        const ColumnOffset& o = offsets[q];
+        const auto [column_begin, column_end] = near[q];
         for (std::uint32_t k = column_begin; k < column_end; ++k) {  // the column's cells, in ascending z
           const std::uint32_t b = grid.column_cell(k);
           const std::int64_t dz = std::int64_t(grid.cell_coords(b)[2]) - ca[2];
@@ -92,8 +104,30 @@ std::vector<std::vector<std::uint32_t>> euclidean_clusters(const std::vector<Vec
     }
   };
   const std::size_t cells = grid.cell_count();
+  // An organized cloud's neighbouring pixels closer than the tolerance join their cells first: each such
+  // pair is one the search below would find, so the components are the same, and the search skips the
+  // cell pairs already joined (most of them, on a surface) without comparing their points.
+  DisjointSets seeded(cells);
+  if (image_width > 0 && points.size() % image_width == 0 && std::is_sorted(candidates.begin(), candidates.end())) {
+    const std::size_t n = candidates.size();
+    const auto cell_of = [&](std::size_t m) { return grid.cell_of_member(m); };
+    // Members in pixel order: the right neighbour is the next member, the one below found by a second
+    // index moving forward with the first.
+    std::size_t below = 0;
+    for (std::size_t m = 0; m < n; ++m) {
+      const std::uint32_t i = candidates[m];
+      if (m + 1 < n && candidates[m + 1] == i + 1 && (i + 1) % image_width != 0 && cell_of(m + 1) != cell_of(m) &&
+          (points[i] - points[i + 1]).squaredNorm() < tol2)
+        seeded.unite(cell_of(m), cell_of(m + 1));
+      const std::size_t down = std::size_t(i) + image_width;
+      while (below < n && candidates[below] < down) ++below;
+      if (below < n && candidates[below] == down && cell_of(below) != cell_of(m) &&
+          (points[i] - points[down]).squaredNorm() < tol2)
+        seeded.unite(cell_of(m), cell_of(below));
+    }
+  }
   const std::size_t shares = detail::share_count(cells, kCellsPerThread, threads);
-  std::vector<DisjointSets> share_sets(shares, DisjointSets(cells));
+  std::vector<DisjointSets> share_sets(shares, seeded);
   detail::parallel_for(shares, int(shares),
                        [&](std::size_t t) { join(cells * t / shares, cells * (t + 1) / shares, share_sets[t]); });
   DisjointSets& sets = share_sets[0];
@@ -109,18 +143,16 @@ std::vector<std::vector<std::uint32_t>> euclidean_clusters(const std::vector<Vec
     cluster_of[c] = cluster_of[root];
     sizes[std::size_t(cluster_of[c])] += grid.end(c) - grid.begin(c);
   }
-  std::vector<std::int64_t> cluster_of_member(candidates.size());
-  for (std::size_t c = 0; c < grid.cell_count(); ++c)
-    for (std::uint32_t sl = grid.begin(c); sl < grid.end(c); ++sl) cluster_of_member[grid.member(sl)] = cluster_of[c];
   std::vector<std::int64_t> kept(sizes.size(), -1);
   for (std::size_t k = 0; k < sizes.size(); ++k)
     if (std::int64_t(sizes[k]) >= s.min_points && std::int64_t(sizes[k]) <= s.max_points) {
       kept[k] = std::int64_t(clusters.size());
       clusters.emplace_back().reserve(sizes[k]);
     }
-  for (std::size_t m = 0; m < candidates.size(); ++m)
-    if (kept[std::size_t(cluster_of_member[m])] >= 0)
-      clusters[std::size_t(kept[std::size_t(cluster_of_member[m])])].push_back(candidates[m]);
+  for (std::size_t m = 0; m < candidates.size(); ++m) {
+    const std::int64_t k = kept[std::size_t(cluster_of[grid.cell_of_member(m)])];
+    if (k >= 0) clusters[std::size_t(k)].push_back(candidates[m]);
+  }
   if (!std::is_sorted(candidates.begin(), candidates.end()))
     for (auto& members : clusters) std::sort(members.begin(), members.end());
   order_largest_first(clusters);

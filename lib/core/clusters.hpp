@@ -15,9 +15,13 @@ namespace geograsp {
 /// Clusters of points[candidates] with min_points <= size <= max_points, as
 /// cloud indices in ascending order; largest cluster first, ties by first index.
 /// threads > 1 shares the search between threads; the clusters are the same.
+/// image_width > 0 (an organized cloud: points[v * width + u] is pixel (u, v))
+/// first joins the neighbouring pixels closer than the tolerance, which the
+/// search then need not find again: the same clusters, sooner.
 std::vector<std::vector<std::uint32_t>> euclidean_clusters(const std::vector<Vec3>& points,
                                                            const std::vector<std::uint32_t>& candidates,
-                                                           const ClusterSettings& settings, int threads = 1);
+                                                           const ClusterSettings& settings, int threads = 1,
+                                                           std::uint32_t image_width = 0);
 
 /// Clusters (each non-empty) in euclidean_clusters' order: largest first, ties
 /// by first index. Every segmentation step returns its clusters so.

@@ -14,7 +14,10 @@ std::int32_t clamp_cell(float v) {
   // query complete (clamping is monotonic) at the cost of a few extra checks.
   if (!(v > -float(kHalfRange))) return -kHalfRange;
   if (!(v < float(kHalfRange - 1))) return kHalfRange - 1;
-  return static_cast<std::int32_t>(std::floor(v));
+  // floor without a library call (x86-64's baseline has no rounding instruction): truncate, then step
+  // down where that rounded up (negative fractions). |v| < 2^20 here, so the float converts exactly.
+  const std::int32_t t = static_cast<std::int32_t>(v);
+  return t - std::int32_t(v < float(t));
 }
 
 std::uint64_t pack(const SpatialGrid::Coords& c) {
@@ -60,12 +63,21 @@ SpatialGrid::SpatialGrid(const std::vector<Vec3>& points, const std::vector<std:
     if (table[s].cell < 0) table[s] = {key, cell};
     return table[s].cell;
   };
-  std::vector<std::int32_t> cell_of(n);
+  std::vector<std::uint32_t>& cell_of = cell_of_;
+  cell_of.resize(n);
   std::vector<std::uint32_t> count;
   std::vector<std::uint64_t> keys;
+  std::uint64_t last_key = ~0ull;  // consecutive members (neighbouring pixels) often share a cell
+  std::int32_t last_cell = -1;
   for (std::size_t m = 0; m < n; ++m) {
     const std::uint64_t key = pack(coords_of(points[indices[m]]));
+    if (key == last_key) {
+      cell_of[m] = std::uint32_t(last_cell);
+      ++count[std::size_t(last_cell)];
+      continue;
+    }
     const std::int32_t cell = insert(key, std::int32_t(keys.size()));
+    last_key = key, last_cell = cell;
     if (std::size_t(cell) == keys.size()) {  // a new cell
       keys.push_back(key);
       count.push_back(0);
@@ -75,7 +87,7 @@ SpatialGrid::SpatialGrid(const std::vector<Vec3>& points, const std::vector<std:
         for (std::size_t c = 0; c < keys.size(); ++c) insert(keys[c], std::int32_t(c));
       }
     }
-    cell_of[m] = cell;
+    cell_of[m] = std::uint32_t(cell);
     ++count[std::size_t(cell)];
   }
   coords_.resize(keys.size());
@@ -88,7 +100,7 @@ SpatialGrid::SpatialGrid(const std::vector<Vec3>& points, const std::vector<std:
   points_.resize(n);
   std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
   for (std::size_t m = 0; m < n; ++m) {
-    const std::uint32_t slot = fill[std::size_t(cell_of[m])]++;
+    const std::uint32_t slot = fill[cell_of[m]]++;
     members_[slot] = std::uint32_t(m);
     points_[slot] = points[indices[m]];
   }

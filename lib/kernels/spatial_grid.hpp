@@ -27,6 +27,8 @@ class SpatialGrid {
   std::uint32_t begin(std::size_t c) const { return start_[c]; }
   std::uint32_t end(std::size_t c) const { return start_[c + 1]; }
   std::uint32_t member(std::uint32_t slot) const { return members_[slot]; }
+  /// The cell of member m.
+  std::uint32_t cell_of_member(std::size_t m) const { return cell_of_[m]; }
   const Vec3& point(std::uint32_t slot) const { return points_[slot]; }
   /// The cells of column (x, y), every z, in ascending z: column_cell(k) for
   /// k in the returned [first, last) (empty when no cell is there).
@@ -38,6 +40,7 @@ class SpatialGrid {
   std::vector<Coords> coords_;          // one per occupied cell
   std::vector<std::uint32_t> start_;    // cell c holds slots [start_[c], start_[c+1])
   std::vector<std::uint32_t> members_;  // member of each slot
+  std::vector<std::uint32_t> cell_of_;  // cell of each member
   std::vector<Vec3> points_;            // coordinates of each slot
   std::vector<std::uint32_t> by_column_;  // the cells sorted by (x, y, z)
   struct Column {

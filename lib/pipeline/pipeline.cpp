@@ -359,7 +359,7 @@ SceneResult compute_grasps(const PointsView& cloud, const CameraFrame& frame, co
   if (out.table_source == "ransac" && outside_method) {
     clusters = tidy(outside_method(pts, above, s.cluster), s.cluster);
   } else if (out.table_source == "ransac") {
-    clusters = euclidean_clusters(pts, above, s.cluster, int(s.compute.threads));
+    clusters = euclidean_clusters(pts, above, s.cluster, int(s.compute.threads), cloud.organized() ? cloud.width : 0);
     if (s.grasp.method == "completed")  // ours; the paper's and the original code's keep the paper's clusters
       clusters = join_by_shadows(pts, std::move(clusters), out.table.plane, s.cluster.join_gap_m,
                                  s.cluster.join_lift_m);

@@ -151,6 +151,32 @@ TEST_CASE("Euclidean clusters equal PCL's EuclideanClusterExtraction", "[stages]
   }
 }
 
+TEST_CASE("Euclidean clusters of an organized cloud: joining neighbouring pixels first gives the same clusters",
+          "[stages]") {
+  // The pipeline passes the image width (euclidean_clusters' seeding); the clusters must be those of
+  // the search alone, on the whole grid with every point not on the table a candidate (the table
+  // itself too, in one case: one large cluster, many pixels joined first).
+  for (const char* f : {"osd_learn33.pcd", "osd_learn20.pcd", "osd_learn27_quarter.pcd"}) {
+    INFO(f);
+    test::Run r = test::run_file(test::sample(f));
+    const Cloud& c = r.loaded.cloud;
+    REQUIRE(c.organized());
+    std::vector<std::uint32_t> above, all;
+    for (std::uint32_t i = 0; i < c.size(); ++i) {
+      if (!is_finite(c.points[i])) continue;
+      all.push_back(i);
+      if (r.result.labels[i] != 1) above.push_back(i);
+    }
+    ClusterSettings s;
+    for (const auto* candidates : {&above, &all}) {
+      const auto plain = euclidean_clusters(c.points, *candidates, s);
+      CHECK_FALSE(plain.empty());
+      CHECK(euclidean_clusters(c.points, *candidates, s, 1, c.width) == plain);
+      CHECK(euclidean_clusters(c.points, *candidates, s, 3, c.width) == plain);
+    }
+  }
+}
+
 TEST_CASE("statistical outlier removal equals PCL's StatisticalOutlierRemoval", "[stages][pcl]") {
   auto check = [](const std::vector<Vec3>& pts, int k, double mult) {
     const auto ours = remove_statistical_outliers(pts, std::size_t(k), mult);
