@@ -29,6 +29,7 @@ struct Patch {
   std::vector<std::uint32_t> cells;  // the cluster's cells, ascending
   std::vector<char> in;              // cell -> in the cluster
   std::vector<Vec3> p;               // cell -> its point (the cluster's cells only)
+  std::vector<std::uint8_t> next;    // cell -> its 4-neighbours in the cluster: 1 right, 2 left, 4 down, 8 up
 
   Patch(const std::vector<Vec3>& pts, std::uint32_t image_width, const std::vector<std::uint32_t>& pixels)
       : width(image_width) {
@@ -47,6 +48,12 @@ struct Patch {
       const std::uint32_t c = cell(i);
       cells.push_back(c), in[c] = 1, p[c] = pts[i];
     }
+    next.assign(in.size(), 0);
+    for (std::uint32_t c : cells) {
+      const int cu = column(c), cv = row(c);
+      next[c] = std::uint8_t((cu + 1 < w && in[c + 1] ? 1 : 0) | (cu > 0 && in[c - 1] ? 2 : 0) |
+                             (cv + 1 < h && in[c + std::uint32_t(w)] ? 4 : 0) | (cv > 0 && in[c - std::uint32_t(w)] ? 8 : 0));
+    }
   }
   std::uint32_t cell(std::uint32_t pixel) const {
     return std::uint32_t(int(pixel / width) - v0) * std::uint32_t(w) + std::uint32_t(int(pixel % width) - u0);
@@ -56,11 +63,11 @@ struct Patch {
   }
   int column(std::uint32_t c) const { return int(c % std::uint32_t(w)); }
   int row(std::uint32_t c) const { return int(c / std::uint32_t(w)); }
-  // The cell du, dv from cell c = (cu, cv) when it is in the cluster, or -1.
-  std::int64_t same(std::uint32_t c, int cu, int cv, int du, int dv) const {
-    if (cu + du < 0 || cv + dv < 0 || cu + du >= w || cv + dv >= h) return -1;
-    const std::int64_t j = std::int64_t(c) + std::int64_t(dv) * w + du;
-    return in[std::size_t(j)] ? j : -1;
+  // The cell one step (du, dv) from cluster cell c = (cu, cv) (a 4-neighbour: one of du, dv is +-1,
+  // the other 0) when it is in the cluster, or -1.
+  std::int64_t same(std::uint32_t c, int /*cu*/, int /*cv*/, int du, int dv) const {
+    const int bit = du > 0 ? 1 : du < 0 ? 2 : dv > 0 ? 4 : 8;
+    return (next[c] & bit) ? std::int64_t(c) + std::int64_t(dv) * w + du : -1;
   }
 };
 
@@ -94,7 +101,11 @@ std::size_t most_frequent(std::vector<std::size_t> v) {
 // below a piece's edge the view may meet anything.
 void rejoin_unsupported(const std::vector<Vec3>& pts, std::uint32_t height, const Patch& patch, DisjointSets& sets,
                         const std::vector<Vec3>& normal, const Support& support, const ClusterSettings& s) {
-  if (!(support.table.normal.y() < -0.3f)) return;
+  if (!(support.table.normal.y() < -0.3f) || patch.cells.empty()) return;
+  // A cluster the split left whole has nothing to join (most of them): found before any allocation.
+  const std::uint32_t first_root = sets.find(patch.cells.front());
+  if (std::all_of(patch.cells.begin(), patch.cells.end(), [&](std::uint32_t i) { return sets.find(i) == first_root; }))
+    return;
   const int H = int(height);
   const float tol = float(s.tolerance_m), cos_face = float(std::cos(s.top_face_rad));
   std::vector<std::int64_t> slot(patch.in.size(), -1);      // a piece's root -> its index (this pass)
