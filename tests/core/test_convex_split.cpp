@@ -225,3 +225,22 @@ TEST_CASE("convex split: Eigen's dot product of three floats adds x0 y0 + (x1 y1
   }
   CHECK(differ == 0);
 }
+
+TEST_CASE("convex split: a box on a box with a 2 cm ledge all round comes apart, seen from 23 to 46 degrees",
+          "[clusters]") {
+  // 10 x 8 x 6 cm, and a box 6 cm tall on it, 2 cm in from every edge: the lower top shows as a ledge
+  // all round. (A ledge of 1 cm is cut and joined again by the face rule, and a flush stack has no fold
+  // to cut: docs/experiments.md.)
+  const std::vector<synth::Shape> boxes = {box_at({0.10, 0.08, 0.06}, {0, 0, 0}),
+                                           box_at({0.06, 0.04, 0.06}, {0, 0, 0.06})};
+  for (double elevation_rad : {0.4, 0.6, 0.8}) {
+    INFO("camera " << elevation_rad << " rad above the table");
+    const Found convex = segment(boxes, "convex", elevation_rad);
+    CHECK(convex.objects == 2);
+    for (const auto& [label, iou] : convex.best_iou) {
+      INFO("shape " << label);
+      CHECK(iou > 0.9);
+    }
+    CHECK(segment(boxes, "euclidean", elevation_rad).objects == 1);
+  }
+}
