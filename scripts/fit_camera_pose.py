@@ -16,8 +16,10 @@ It prints, before and after: the rows' spread in image height (median over
 rows, mrad; a fraction of a pixel when the pose is right), and the pixel pitch
 found along and across the rows. Exit status 0; 1 when the cloud cannot be
 read, has no usable rows (fewer than 20 of 100 points or more: not in image
-order, or the guess is far off), or the fit leaves the rows spread by more than
-a third of a pixel (the guess was too far, or the cloud is not one depth image).
+order, or the guess is far off), or the fit finds no camera: the rows spread by
+more than a third of a pixel, no pixel lattice along them (sharpness below
+0.5), pixels outside 0.2-20 mrad or points outside 0.05-20 m of it (the guess
+was too far, or the cloud is not one depth image's).
 Needs numpy and the geograsp Python module (reading the cloud).
 """
 
@@ -282,6 +284,15 @@ def main() -> int:
         print(f"fit_camera_pose: {a.cloud}: the rows stay spread by {after[0]:.3f} mrad, more than a third of a "
               f"pixel ({after[2]:.3f} mrad): the guess is too far, or the cloud is not one depth image's",
               file=sys.stderr)
+        return 1
+    # A pose far from the points makes any cloud look like rows of tiny pixels: a depth image's own pose
+    # puts its points on a pixel lattice, pixels of a camera's size, at a camera's range.
+    inv = np.linalg.inv(T_fit)
+    depth = float(np.median((points @ inv[:3, :3].T + inv[:3, 3])[:, 2]))
+    if sharp < 0.5 or not (0.2 <= after[2] <= 20.0) or not (0.05 <= depth <= 20.0):
+        print(f"fit_camera_pose: {a.cloud}: no camera found (pixel lattice sharpness {sharp:.2f}, pixels "
+              f"{after[2]:.3f} mrad, points {depth:.2f} m away): the guess is too far, or the cloud is not one "
+              f"depth image's", file=sys.stderr)
         return 1
     out = {k: v for k, v in guess.items() if k != "input"}
     out["input"] = dict(guess["input"])

@@ -89,3 +89,15 @@ def test_a_cloud_out_of_image_order_is_refused(tmp_path, monkeypatch, capsys):
                                      str(tmp_path / "guess.json")])
     assert fit.main() == 1
     assert "none.pcd" in capsys.readouterr().err
+
+
+def test_a_fit_that_finds_no_camera_is_refused(tmp_path, monkeypatch, capsys):
+    # gpd's mug: a camera-frame cloud in image order, with a z-up guess that has nothing to do with it.
+    # The rows straighten only for a camera over 100 m away, with no pixel lattice: refused.
+    monkeypatch.setattr("sys.argv", ["fit_camera_pose.py", os.path.join(ROOT, "data", "samples", "real",
+                                                                        "gpd_table_mug.pcd"),
+                                     "-c", os.path.join(ROOT, "config", "haf-zup.json"),
+                                     "-o", str(tmp_path / "out.json"), "--iterations", "300"])
+    assert fit.main() == 1
+    assert "no camera found" in capsys.readouterr().err
+    assert not (tmp_path / "out.json").exists()
