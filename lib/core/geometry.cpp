@@ -14,11 +14,16 @@ Moments moments(const std::vector<Vec3>& points, const std::vector<std::uint32_t
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < n; ++i) sum += points[indices ? (*indices)[i] : i].cast<double>();
   m.mean = sum / double(n);
-  Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
+  // The six distinct entries only (the same products in the same order as the full outer product, so
+  // the same sums), mirrored.
+  double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const Eigen::Vector3d d = points[indices ? (*indices)[i] : i].cast<double>() - m.mean;
-    c.noalias() += d * d.transpose();
+    xx += d.x() * d.x(), xy += d.x() * d.y(), xz += d.x() * d.z();
+    yy += d.y() * d.y(), yz += d.y() * d.z(), zz += d.z() * d.z();
   }
+  Eigen::Matrix3d c;
+  c << xx, xy, xz, xy, yy, yz, xz, yz, zz;
   m.covariance = c / double(n);
   m.count = n;
   return m;

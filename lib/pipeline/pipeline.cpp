@@ -85,7 +85,8 @@ std::vector<Candidate> area_candidates(const std::vector<Vec3>& pts, const Vec3&
   const std::vector<std::uint32_t> reps = voxel_representatives(pts, area, leaf);
   std::vector<Candidate> out;
   out.reserve(reps.size());
-  for (std::uint32_t i : reps) out.push_back({pts[i], estimate_surface(pts, pool, pts[i], float(s.normal_radius_m))});
+  const SurfacePool surfaces(pts, pool);
+  for (std::uint32_t i : reps) out.push_back({pts[i], surfaces.estimate(pts[i], float(s.normal_radius_m))});
   return out;
 }
 

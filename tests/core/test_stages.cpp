@@ -271,6 +271,38 @@ TEST_CASE("surface normal and Pauly curvature equal PCL's computePointNormal", "
   CHECK_FALSE(estimate_surface(line, {0, 1}, line[0], 0.01f).valid);
 }
 
+TEST_CASE("SurfacePool keeps exactly the neighbours that (p - q).squaredNorm() <= r^2 keeps, in pool order",
+          "[stages]") {
+  // The pool's scan writes the squared distance as x^2 + (y^2 + z^2), the order Eigen's squaredNorm
+  // adds three floats in: the same points on the boundary, so the same normals. Checked on random
+  // pairs, and as neighbour counts and normals on a real object against a plain scan.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-1, 1);
+  std::size_t differ = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const Vec3 p(u(rng), u(rng), u(rng)), q(u(rng), u(rng), u(rng));
+    const float dx = p.x() - q.x(), dy = p.y() - q.y(), dz = p.z() - q.z();
+    differ += (p - q).squaredNorm() != dx * dx + (dy * dy + dz * dz);
+  }
+  CHECK(differ == 0);
+  const std::vector<Vec3> pts = above_table_points("osd_learn0.pcd");
+  std::vector<std::uint32_t> pool;
+  for (std::uint32_t i = 0; i < pts.size(); i += 2) pool.push_back(i);
+  const SurfacePool surfaces(pts, pool);
+  for (std::uint32_t q = 0; q < pts.size(); q += 997) {
+    std::vector<std::uint32_t> near;
+    for (std::uint32_t i : pool)
+      if ((pts[i] - pts[q]).squaredNorm() <= 0.01f * 0.01f) near.push_back(i);
+    const SurfacePoint s = surfaces.estimate(pts[q], 0.01f);
+    CHECK(s.neighbours == near.size());
+    if (!s.valid) continue;
+    const Eigen3 e = eigen_decompose(moments(pts, &near).covariance);
+    Vec3 n = e.vectors.col(0).cast<float>().normalized();
+    if (n.dot(-pts[q]) < 0) n = -n;
+    CHECK(s.normal == n);
+  }
+}
+
 TEST_CASE("main axis by PCA, with a fixed sign", "[stages]") {
   std::mt19937 rng(2);
   std::uniform_real_distribution<float> u(-0.5f, 0.5f);
