@@ -212,16 +212,18 @@ TEST_CASE("lccp (PCL's LCCP, the reference): touching boxes come apart, single o
 }
 #endif
 
-TEST_CASE("convex split: Eigen's dot product of three floats adds x0 y0 + (x1 y1 + x2 y2), as boundary_row does",
-          "[convex]") {
-  // The split's vectorized boundary test writes the products out in this order to take the same
-  // decisions as Vec3::dot; an Eigen that added them otherwise would change boundary pixels.
+TEST_CASE("Eigen adds three floats as x0 y0 + (x1 y1 + x2 y2), in dot and squaredNorm alike", "[convex]") {
+  // The split's vectorized boundary test (boundary_row) and the surface pool's scan (SurfacePool)
+  // write the products out in this order to take the same decisions as Vec3::dot and squaredNorm; an
+  // Eigen that added them otherwise would change boundary pixels and neighbourhoods.
   std::mt19937 rng(11);
   std::uniform_real_distribution<float> u(-1, 1);
   std::size_t differ = 0;
   for (int i = 0; i < 200000; ++i) {
     const Vec3 a(u(rng), u(rng), u(rng)), b(u(rng), u(rng), u(rng));
     differ += a.dot(b) != a.x() * b.x() + (a.y() * b.y() + a.z() * b.z());
+    const float dx = a.x() - b.x(), dy = a.y() - b.y(), dz = a.z() - b.z();
+    differ += (a - b).squaredNorm() != dx * dx + (dy * dy + dz * dz);
   }
   CHECK(differ == 0);
 }

@@ -274,17 +274,9 @@ TEST_CASE("surface normal and Pauly curvature equal PCL's computePointNormal", "
 TEST_CASE("SurfacePool keeps exactly the neighbours that (p - q).squaredNorm() <= r^2 keeps, in pool order",
           "[stages]") {
   // The pool's scan writes the squared distance as x^2 + (y^2 + z^2), the order Eigen's squaredNorm
-  // adds three floats in: the same points on the boundary, so the same normals. Checked on random
-  // pairs, and as neighbour counts and normals on a real object against a plain scan.
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<float> u(-1, 1);
-  std::size_t differ = 0;
-  for (int i = 0; i < 200000; ++i) {
-    const Vec3 p(u(rng), u(rng), u(rng)), q(u(rng), u(rng), u(rng));
-    const float dx = p.x() - q.x(), dy = p.y() - q.y(), dz = p.z() - q.z();
-    differ += (p - q).squaredNorm() != dx * dx + (dy * dy + dz * dz);
-  }
-  CHECK(differ == 0);
+  // adds three floats in (a test in test_convex_split.cpp holds Eigen to it): the same points on the
+  // boundary, so the same normals. Checked as neighbour counts and normals on a real object against a
+  // plain scan.
   const std::vector<Vec3> pts = above_table_points("osd_learn0.pcd");
   std::vector<std::uint32_t> pool;
   for (std::uint32_t i = 0; i < pts.size(); i += 2) pool.push_back(i);
