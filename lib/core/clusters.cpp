@@ -108,7 +108,8 @@ std::vector<std::vector<std::uint32_t>> euclidean_clusters(const std::vector<Vec
   // pair is one the search below would find, so the components are the same, and the search skips the
   // cell pairs already joined (most of them, on a surface) without comparing their points.
   DisjointSets seeded(cells);
-  if (image_width > 0 && points.size() % image_width == 0 && std::is_sorted(candidates.begin(), candidates.end())) {
+  const bool in_order = std::is_sorted(candidates.begin(), candidates.end());
+  if (image_width > 0 && points.size() % image_width == 0 && in_order) {
     const std::size_t n = candidates.size();
     const auto cell_of = [&](std::size_t m) { return grid.cell_of_member(m); };
     // Members in pixel order: the right neighbour is the next member, the one below found by a second
@@ -145,7 +146,7 @@ std::vector<std::vector<std::uint32_t>> euclidean_clusters(const std::vector<Vec
   }
   std::vector<std::int64_t> kept(sizes.size(), -1);
   for (std::size_t k = 0; k < sizes.size(); ++k)
-    if (std::int64_t(sizes[k]) >= s.min_points && std::int64_t(sizes[k]) <= s.max_points) {
+    if (within_size_limits(sizes[k], s)) {
       kept[k] = std::int64_t(clusters.size());
       clusters.emplace_back().reserve(sizes[k]);
     }
@@ -153,7 +154,7 @@ std::vector<std::vector<std::uint32_t>> euclidean_clusters(const std::vector<Vec
     const std::int64_t k = kept[std::size_t(cluster_of[grid.cell_of_member(m)])];
     if (k >= 0) clusters[std::size_t(k)].push_back(candidates[m]);
   }
-  if (!std::is_sorted(candidates.begin(), candidates.end()))
+  if (!in_order)
     for (auto& members : clusters) std::sort(members.begin(), members.end());
   order_largest_first(clusters);
   return clusters;

@@ -27,4 +27,10 @@ std::vector<std::vector<std::uint32_t>> euclidean_clusters(const std::vector<Vec
 /// by first index. Every segmentation step returns its clusters so.
 void order_largest_first(std::vector<std::vector<std::uint32_t>>& clusters);
 
+/// Whether a cluster of `size` points is an object: min_points <= size <= max_points. Every
+/// segmentation step keeps its clusters so.
+inline bool within_size_limits(std::size_t size, const ClusterSettings& s) {
+  return std::int64_t(size) >= s.min_points && std::int64_t(size) <= s.max_points;
+}
+
 }  // namespace geograsp

@@ -93,8 +93,8 @@ Vec3 mirror(const Vec3& p, const Vec3& n, float offset) {
 
 // The points that decide, coordinates apart.
 struct Sample {
-  std::vector<Vec3> points;
   std::vector<float> x, y, z;
+  std::size_t size() const { return x.size(); }
 };
 
 // Share of (a sample of) the mirrored points that the view contradicts; the
@@ -103,7 +103,7 @@ struct Sample {
 // sample point p, the same for every offset.
 double contradiction(const Sample& sample, const std::vector<float>& along, const Vec3& n, float offset,
                      const ViewDepth& view, float tolerance, double stop) {
-  const std::size_t count = sample.points.size();
+  const std::size_t count = sample.size();
   if (count == 0) return 1.0;
   const double size = double(count);
   // In whole points: a share is a count over size, and a count above the best one's is worse.
@@ -145,7 +145,6 @@ Completion complete_by_symmetry(const std::vector<Vec3>& pts, const Vec3& c, con
   Sample sample;
   const std::size_t stride = std::max<std::size_t>(1, pts.size() / 400);
   for (std::size_t i = 0; i < pts.size(); i += stride) {
-    sample.points.push_back(pts[i]);
     sample.x.push_back(pts[i].x()), sample.y.push_back(pts[i].y()), sample.z.push_back(pts[i].z());
   }
 
@@ -166,8 +165,10 @@ Completion complete_by_symmetry(const std::vector<Vec3>& pts, const Vec3& c, con
     const double a = k * s.angle_step_rad;
     const Vec3 n = (float(std::cos(a)) * h0 + float(std::sin(a)) * side).normalized();
     double angle_best = 2.0, angle_t = 0;
-    std::vector<float> along(sample.points.size());
-    for (std::size_t i = 0; i < along.size(); ++i) along[i] = n.dot(sample.points[i]);
+    // n.dot(p), its terms added in Eigen's order (x + (y + z): a test holds Eigen to it).
+    std::vector<float> along(sample.size());
+    for (std::size_t i = 0; i < along.size(); ++i)
+      along[i] = n.x() * sample.x[i] + (n.y() * sample.y[i] + n.z() * sample.z[i]);
     auto cost = [&](double t) {
       return contradiction(sample, along, n, -(n.dot(c) + float(t)), view, tol, angle_best);
     };

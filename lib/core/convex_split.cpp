@@ -51,8 +51,9 @@ struct Patch {
     next.assign(in.size(), 0);
     for (std::uint32_t c : cells) {
       const int cu = column(c), cv = row(c);
-      next[c] = std::uint8_t((cu + 1 < w && in[c + 1] ? 1 : 0) | (cu > 0 && in[c - 1] ? 2 : 0) |
-                             (cv + 1 < h && in[c + std::uint32_t(w)] ? 4 : 0) | (cv > 0 && in[c - std::uint32_t(w)] ? 8 : 0));
+      next[c] =
+          std::uint8_t((cu + 1 < w && in[c + 1] ? 1 : 0) | (cu > 0 && in[c - 1] ? 2 : 0) |
+                       (cv + 1 < h && in[c + std::uint32_t(w)] ? 4 : 0) | (cv > 0 && in[c - std::uint32_t(w)] ? 8 : 0));
     }
   }
   std::uint32_t cell(std::uint32_t pixel) const {
@@ -63,9 +64,9 @@ struct Patch {
   }
   int column(std::uint32_t c) const { return int(c % std::uint32_t(w)); }
   int row(std::uint32_t c) const { return int(c / std::uint32_t(w)); }
-  // The cell one step (du, dv) from cluster cell c = (cu, cv) (a 4-neighbour: one of du, dv is +-1,
-  // the other 0) when it is in the cluster, or -1.
-  std::int64_t same(std::uint32_t c, int /*cu*/, int /*cv*/, int du, int dv) const {
+  // The cell one step (du, dv) from cluster cell c (a 4-neighbour: one of du, dv is +-1, the other 0)
+  // when it is in the cluster, or -1.
+  std::int64_t same(std::uint32_t c, int du, int dv) const {
     const int bit = du > 0 ? 1 : du < 0 ? 2 : dv > 0 ? 4 : 8;
     return (next[c] & bit) ? std::int64_t(c) + std::int64_t(dv) * w + du : -1;
   }
@@ -162,9 +163,8 @@ void rejoin_unsupported(const std::vector<Vec3>& pts, std::uint32_t height, cons
       };
       bool touches = false;
       for (std::uint32_t i : px) {
-        const int cu = patch.column(i), cv = patch.row(i);
         for (const auto& dir : kFourNeighbours) {
-          const std::int64_t j = patch.same(i, cu, cv, dir[0], dir[1]);
+          const std::int64_t j = patch.same(i, dir[0], dir[1]);
           if (j < 0 || piece(std::size_t(j)) == k) continue;
           touches = true;
           contact(piece(std::size_t(j)));
@@ -253,7 +253,7 @@ std::vector<std::vector<std::uint32_t>> split_cluster(const std::vector<Vec3>& p
   const std::vector<std::uint32_t>& c = patch.cells;
   const std::vector<Vec3>& p = patch.p;
   const std::size_t cells = patch.in.size();
-  const auto same = [&](std::uint32_t i, int cu, int cv, int du, int dv) { return patch.same(i, cu, cv, du, dv); };
+  const auto same = [&](std::uint32_t i, int du, int dv) { return patch.same(i, du, dv); };
   const auto column = [&](std::uint32_t i) { return patch.column(i); };
   const auto row = [&](std::uint32_t i) { return patch.row(i); };
   const int step = 1, r = int(s.normal_window_px) / 2, k = int(s.normal_step_px);
@@ -276,8 +276,7 @@ std::vector<std::vector<std::uint32_t>> split_cluster(const std::vector<Vec3>& p
   for (std::uint32_t i : c) {
     const int cu = column(i), cv = row(i);
     lo[std::size_t(cv)] = std::min(lo[std::size_t(cv)], cu), hi[std::size_t(cv)] = std::max(hi[std::size_t(cv)], cu);
-    const std::int64_t a = same(i, cu, cv, step, 0), b = same(i, cu, cv, -step, 0), d = same(i, cu, cv, 0, step),
-                       e = same(i, cu, cv, 0, -step);
+    const std::int64_t a = same(i, step, 0), b = same(i, -step, 0), d = same(i, 0, step), e = same(i, 0, -step);
     const Vec3 dx = (a >= 0 ? p[std::size_t(a)] : p[i]) - (b >= 0 ? p[std::size_t(b)] : p[i]);
     const Vec3 dy = (d >= 0 ? p[std::size_t(d)] : p[i]) - (e >= 0 ? p[std::size_t(e)] : p[i]);
     if ((a < 0 && b < 0) || (d < 0 && e < 0)) continue;
@@ -353,9 +352,8 @@ std::vector<std::vector<std::uint32_t>> split_cluster(const std::vector<Vec3>& p
   // Regions: 4-connected, depth-continuous cells off the boundary.
   for (std::uint32_t i : c) {
     if (boundary[i]) continue;
-    const int cu = column(i), cv = row(i);
     for (const auto& dir : kForward) {
-      const std::int64_t j = same(i, cu, cv, dir[0], dir[1]);
+      const std::int64_t j = same(i, dir[0], dir[1]);
       if (j >= 0 && !boundary[std::size_t(j)] && joined(i, j)) sets.unite(i, std::uint32_t(j));
     }
   }
@@ -375,10 +373,9 @@ std::vector<std::vector<std::uint32_t>> split_cluster(const std::vector<Vec3>& p
     claims.clear();
     std::size_t still = 0;
     for (std::uint32_t j : pending) {
-      const int cu = column(j), cv = row(j);
       std::int64_t by = -1;
       for (const auto& dir : kFourNeighbours) {
-        const std::int64_t i = same(j, cu, cv, dir[0], dir[1]);
+        const std::int64_t i = same(j, dir[0], dir[1]);
         if (i >= 0 && ring_of[std::size_t(i)] == ring && (by < 0 || i < by) && joined(std::uint32_t(i), j)) by = i;
       }
       if (by >= 0)
@@ -399,9 +396,8 @@ std::vector<std::vector<std::uint32_t>> split_cluster(const std::vector<Vec3>& p
     for (std::size_t a = 0; a < c.size(); ++a) {
       const std::uint32_t i = c[a], ri = root_of[a];
       if (size[ri] >= min_points) continue;
-      const int cu = column(i), cv = row(i);
       for (const auto& dir : kFourNeighbours) {
-        const std::int64_t j = same(i, cu, cv, dir[0], dir[1]);
+        const std::int64_t j = same(i, dir[0], dir[1]);
         if (!joined(i, j)) continue;
         const std::uint32_t rj = sets.find(std::uint32_t(j));
         if (rj != ri) contacts.emplace_back(ri, rj);
@@ -454,15 +450,12 @@ std::vector<std::vector<std::uint32_t>> split_concave(const std::vector<Vec3>& p
   });
   // Regions as clusters, sizes as euclidean_clusters', largest first, ties by first index. A cluster
   // whose pieces are all too small stays whole: the split never loses an object the clusters found.
-  const auto fits = [&](const std::vector<std::uint32_t>& c) {
-    return std::int64_t(c.size()) >= s.min_points && std::int64_t(c.size()) <= s.max_points;
-  };
   std::vector<std::vector<std::uint32_t>> out;
   for (std::size_t ci = 0; ci < clusters.size(); ++ci) {
     const std::size_t before = out.size();
     for (auto& piece : pieces[ci])
-      if (fits(piece)) out.push_back(std::move(piece));
-    if (out.size() == before && fits(clusters[ci])) out.push_back(clusters[ci]);
+      if (within_size_limits(piece.size(), s)) out.push_back(std::move(piece));
+    if (out.size() == before && within_size_limits(clusters[ci].size(), s)) out.push_back(clusters[ci]);
   }
   order_largest_first(out);
   return out;
@@ -565,9 +558,7 @@ std::vector<std::vector<std::uint32_t>> split_concave_projected(const std::vecto
     if (!r.empty()) out.push_back(std::move(r));
   for (auto& c : out) std::sort(c.begin(), c.end());
   out.erase(std::remove_if(out.begin(), out.end(),
-                           [&](const std::vector<std::uint32_t>& c) {
-                             return std::int64_t(c.size()) < s.min_points || std::int64_t(c.size()) > s.max_points;
-                           }),
+                           [&](const std::vector<std::uint32_t>& c) { return !within_size_limits(c.size(), s); }),
             out.end());
   order_largest_first(out);
   return out;

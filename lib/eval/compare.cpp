@@ -151,10 +151,13 @@ bool in_box(const json& o, const Eigen::Vector3d& p, double margin) {
   return true;
 }
 
+double centroid_distance(const json& a, const json& b) {
+  return (vec(a.value("centroid", json())) - vec(b.value("centroid", json()))).norm();
+}
+
 bool same_object(const json& a, const json& b, double margin) {
-  const Eigen::Vector3d ca = vec(a.value("centroid", json())), cb = vec(b.value("centroid", json()));
-  if ((ca - cb).norm() <= margin) return true;
-  return in_box(a, cb, margin) && in_box(b, ca, margin);
+  if (centroid_distance(a, b) <= margin) return true;
+  return in_box(a, vec(b.value("centroid", json())), margin) && in_box(b, vec(a.value("centroid", json())), margin);
 }
 
 // Golden object k -> new object index (-1: none). By id first where the centroids are within the margin,
@@ -163,12 +166,10 @@ bool same_object(const json& a, const json& b, double margin) {
 std::vector<int> match_objects(const json& golden, const json& now, double margin) {
   std::vector<int> match(golden.size(), -1);
   std::vector<bool> taken(now.size(), false);
-  const auto near = [&](const json& a, const json& b) {
-    return (vec(a.value("centroid", json())) - vec(b.value("centroid", json()))).norm() <= margin;
-  };
   for (std::size_t g = 0; g < golden.size(); ++g)
     for (std::size_t n = 0; n < now.size(); ++n)
-      if (!taken[n] && golden[g].value("id", -1) == now[n].value("id", -2) && near(golden[g], now[n])) {
+      if (!taken[n] && golden[g].value("id", -1) == now[n].value("id", -2) &&
+          centroid_distance(golden[g], now[n]) <= margin) {
         match[g] = int(n), taken[n] = true;
         break;
       }
@@ -177,7 +178,7 @@ std::vector<int> match_objects(const json& golden, const json& now, double margi
     double best = INFINITY;
     for (std::size_t n = 0; n < now.size(); ++n) {
       if (taken[n] || !same_object(golden[g], now[n], margin)) continue;
-      const double d = (vec(golden[g].value("centroid", json())) - vec(now[n].value("centroid", json()))).norm();
+      const double d = centroid_distance(golden[g], now[n]);
       if (d < best) best = d, match[g] = int(n);
     }
     if (match[g] >= 0) taken[std::size_t(match[g])] = true;

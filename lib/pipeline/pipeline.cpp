@@ -58,7 +58,7 @@ std::vector<std::vector<std::uint32_t>> tidy(std::vector<std::vector<std::uint32
   for (auto& c : clusters) {
     std::sort(c.begin(), c.end());
     c.erase(std::unique(c.begin(), c.end()), c.end());
-    if (std::int64_t(c.size()) >= s.min_points && std::int64_t(c.size()) <= s.max_points) kept.push_back(std::move(c));
+    if (within_size_limits(c.size(), s)) kept.push_back(std::move(c));
   }
   order_largest_first(kept);
   return kept;
