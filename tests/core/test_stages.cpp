@@ -66,6 +66,44 @@ TEST_CASE("crop keeps finite points inside the box", "[stages]") {
   CHECK(crop(pts, box) == std::vector<std::uint32_t>{0});
 }
 
+TEST_CASE("crop decides as the double bounds do, point by point", "[stages]") {
+  // Bounds no float equals, whose nearest float lies below (0.7) and above (0.1) them, and floats
+  // either side of them, with non-finite and out-of-range coordinates mixed in, over several runs.
+  std::mt19937 rng(3);
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  const std::vector<float> special = {0.1f, std::nextafter(0.1f, 1.0f), std::nextafter(0.1f, 0.0f),
+                                      0.7f, std::nextafter(0.7f, 1.0f), std::nextafter(0.7f, 0.0f),
+                                      -0.25f, nan, inf, -inf, 999.0f, 1001.0f, -1001.0f};
+  std::uniform_int_distribution<std::size_t> pick(0, special.size() - 1);
+  std::uniform_real_distribution<float> u(-1.2f, 1.8f);
+  std::bernoulli_distribution use_special(0.3);
+  std::vector<Vec3> pts(1000);
+  for (Vec3& p : pts)
+    for (int d = 0; d < 3; ++d) p[d] = use_special(rng) ? special[pick(rng)] : u(rng);
+  const auto plain = [&](const CropSettings& b) {
+    std::vector<std::uint32_t> kept;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const Vec3& p = pts[i];
+      if (!is_finite(p) || p.cwiseAbs().maxCoeff() > kMaxRange_m) continue;
+      if (p.x() < b.min_x_m || p.x() > b.max_x_m || p.y() < b.min_y_m || p.y() > b.max_y_m || p.z() < b.min_z_m ||
+          p.z() > b.max_z_m)
+        continue;
+      kept.push_back(std::uint32_t(i));
+    }
+    return kept;
+  };
+  CropSettings box;
+  CHECK(crop(pts, box) == plain(box));
+  box.min_x_m = 0.7, box.max_x_m = 1.5, box.min_y_m = -0.25, box.max_y_m = 0.1, box.min_z_m = -1e6;
+  const std::vector<std::uint32_t> kept = crop(pts, box);
+  CHECK(kept == plain(box));
+  CHECK(kept.size() > 10);
+  std::swap(box.min_x_m, box.min_y_m), std::swap(box.max_x_m, box.max_y_m);
+  CHECK(crop(pts, box) == plain(box));
+  box.min_x_m = std::numeric_limits<double>::quiet_NaN();  // a NaN bound bounds nothing
+  CHECK(crop(pts, box) == plain(box));
+}
+
 TEST_CASE("RANSAC finds a noisy plane among clutter, the same way every time", "[stages]") {
   std::mt19937 rng(7);
   std::normal_distribution<float> noise(0.0f, 0.002f);
