@@ -4,14 +4,17 @@
 #include <cmath>
 #include <limits>
 
+#include "kernels/runs.hpp"
+
 namespace geograsp {
 
 namespace {
 
+using detail::kRun;
+
 // Points go through the grid in runs, their coordinates apart, so that the divisions (the cost of
 // both building and reading the grid) run in plain loops the compiler vectorizes. A packed division
 // rounds as a single one does: the same cells as one point at a time.
-constexpr std::size_t kRun = 64;
 
 // (x / z - u0) / cell and (y / z - v0) / cell for count <= kRun points.
 void cells_of(const float* __restrict x, const float* __restrict y, const float* __restrict z, std::size_t count,
@@ -22,33 +25,35 @@ void cells_of(const float* __restrict x, const float* __restrict y, const float*
   }
 }
 
-struct Run {
-  std::size_t size = 0;
+// For count <= kRun points: their directions x / z and y / z, and seen[i] = 1 where the point is
+// finite and more than 5 cm in front of the camera (comparisons without a branch, which a NaN fails).
+void directions(const Vec3* p, std::size_t count, float* __restrict a, float* __restrict b,
+                std::uint32_t* __restrict seen) {
+  constexpr float kBig = std::numeric_limits<float>::max();
   float x[kRun], y[kRun], z[kRun];
-  float u[kRun], v[kRun];  // cells_of()
-};
-
-void load_run(const Vec3* p, std::size_t count, float u0, float v0, float cell, Run& r) {
-  r.size = count;
-  for (std::size_t i = 0; i < count; ++i) r.x[i] = p[i].x(), r.y[i] = p[i].y(), r.z[i] = p[i].z();
-  cells_of(r.x, r.y, r.z, count, u0, v0, cell, r.u, r.v);
-}
-
-bool seen(const Run& r, std::size_t i) {
-  return std::isfinite(r.x[i]) && std::isfinite(r.y[i]) && std::isfinite(r.z[i]) && r.z[i] > 0.05f;
+  for (std::size_t i = 0; i < count; ++i) x[i] = p[i].x(), y[i] = p[i].y(), z[i] = p[i].z();
+  for (std::size_t i = 0; i < count; ++i) a[i] = x[i] / z[i], b[i] = y[i] / z[i];
+  for (std::size_t i = 0; i < count; ++i)
+    seen[i] = std::uint32_t(x[i] >= -kBig) & std::uint32_t(x[i] <= kBig) & std::uint32_t(y[i] >= -kBig) &
+              std::uint32_t(y[i] <= kBig) & std::uint32_t(z[i] > 0.05f) & std::uint32_t(z[i] <= kBig);
 }
 
 }  // namespace
 
 ViewDepth::ViewDepth(const std::vector<Vec3>& pts, float cell_rad) : cell_(cell_rad) {
+  // The directions once (two divisions a point), and the extent of the seen ones.
+  const std::size_t n = pts.size();
+  std::vector<float> a(n), b(n);
+  std::vector<std::uint32_t> seen(n);
   float u_lo = std::numeric_limits<float>::max(), v_lo = u_lo, u_hi = -u_lo, v_hi = -u_lo;
-  Run r;
-  for (std::size_t b = 0; b < pts.size(); b += kRun) {
-    load_run(pts.data() + b, std::min(kRun, pts.size() - b), 0.0f, 0.0f, 1.0f, r);  // u = x / z exactly
-    for (std::size_t i = 0; i < r.size; ++i)
-      if (seen(r, i))
-        u_lo = std::min(u_lo, r.u[i]), u_hi = std::max(u_hi, r.u[i]), v_lo = std::min(v_lo, r.v[i]),
-        v_hi = std::max(v_hi, r.v[i]);
+  std::uint32_t at[kRun];
+  for (std::size_t s = 0; s < n; s += kRun) {
+    const std::size_t count = std::min(kRun, n - s);
+    directions(pts.data() + s, count, a.data() + s, b.data() + s, seen.data() + s);
+    const std::size_t k = detail::kept_indices(seen.data() + s, count, std::uint32_t(s), at);
+    for (std::size_t j = 0; j < k; ++j)
+      u_lo = std::min(u_lo, a[at[j]]), u_hi = std::max(u_hi, a[at[j]]), v_lo = std::min(v_lo, b[at[j]]),
+      v_hi = std::max(v_hi, b[at[j]]);
   }
   // Directions beyond +-2 (63 degrees off the axis) are no camera's: clamp the grid's size.
   u_lo = std::clamp(u_lo, -2.0f, 2.0f), v_lo = std::clamp(v_lo, -2.0f, 2.0f);
@@ -57,16 +62,26 @@ ViewDepth::ViewDepth(const std::vector<Vec3>& pts, float cell_rad) : cell_(cell_
   u0_ = u_lo, v0_ = v_lo;
   width_ = int((u_hi - u_lo) / cell_) + 1, height_ = int((v_hi - v_lo) / cell_) + 1;
   cells_.assign(std::size_t(width_) * std::size_t(height_), -1.0f);
-  for (std::size_t b = 0; b < pts.size(); b += kRun) {
-    load_run(pts.data() + b, std::min(kRun, pts.size() - b), u0_, v0_, cell_, r);
-    for (std::size_t i = 0; i < r.size; ++i) {
-      // Checked as floats: a point far outside the grid does not fit an int (found by fuzzing).
-      const float fu = r.u[i], fv = r.v[i];
-      if (!seen(r, i) || !(fu >= 0 && fv >= 0 && fu < float(width_) && fv < float(height_))) continue;
-      float& z = cells_[std::size_t(int(fv)) * std::size_t(width_) + std::size_t(int(fu))];
+  // Each seen point's cell ((x / z - u0) / cell, as nearest_z() computes it), the nearest z in each.
+  const float w = float(width_), h = float(height_);
+  float u[kRun], v[kRun];
+  std::uint32_t in[kRun];
+  for (std::size_t s = 0; s < n; s += kRun) {
+    const std::size_t count = std::min(kRun, n - s);
+    const float* __restrict as = a.data() + s;
+    const float* __restrict bs = b.data() + s;
+    for (std::size_t i = 0; i < count; ++i) u[i] = (as[i] - u0_) / cell_, v[i] = (bs[i] - v0_) / cell_;
+    // Checked as floats: a point far outside the grid does not fit an int (found by fuzzing).
+    for (std::size_t i = 0; i < count; ++i)
+      in[i] = seen[s + i] & std::uint32_t(u[i] >= 0) & std::uint32_t(v[i] >= 0) & std::uint32_t(u[i] < w) &
+              std::uint32_t(v[i] < h);
+    const std::size_t k = detail::kept_indices(in, count, 0, at);
+    for (std::size_t j = 0; j < k; ++j) {
+      const std::uint32_t i = at[j];
+      float& z = cells_[std::size_t(int(v[i])) * std::size_t(width_) + std::size_t(int(u[i]))];
       // Without a branch: neighbouring points share cells, and which is nearer is a coin toss.
-      const float was = z;
-      z = was < 0 || r.z[i] < was ? r.z[i] : was;
+      const float was = z, zi = pts[s + i].z();
+      z = was < 0 || zi < was ? zi : was;
     }
   }
 }
