@@ -8,6 +8,7 @@
 #include "core/clusters.hpp"
 #include "kernels/disjoint_sets.hpp"
 #include "kernels/parallel.hpp"
+#include "kernels/simd.hpp"
 
 namespace geograsp {
 
@@ -221,16 +222,29 @@ void rejoin_unsupported(const std::vector<Vec3>& pts, std::uint32_t height, cons
   }
 }
 
+// sum[x] = the sum of in[dv * stride + x + du] over dv, then du (each < span), added in that order
+// from +0, for x < n: each cell adds the same terms in the same order as a loop over its own window,
+// one shifted row at a time in loops the compiler vectorizes (for AVX2 too: GEOGRASP_AVX2_CLONES).
+GEOGRASP_AVX2_CLONES void window_sums(const float* in, std::size_t stride, int span, int n, float* __restrict sum) {
+  std::fill(sum, sum + n, 0.0f);
+  for (int dv = 0; dv < span; ++dv)
+    for (int du = 0; du < span; ++du) {
+      const float* row = in + std::size_t(dv) * stride + std::size_t(du);
+      for (int x = 0; x < n; ++x) sum[x] += row[x];
+    }
+}
+
 // One row of the boundary test, for one direction: the planes (usable, normal x y z, point x y z) k
 // pixels before and after each cell. hit[x] becomes 1 where the two normals are usable, turn by more
 // than the tolerance (dot below cos_max) and towards each other ((na - nb).(pa - pb) < 0). Each dot
 // product adds its terms in Eigen's own order for three floats (x0 y0 + (x1 y1 + x2 y2)), so the
-// decisions are those of na.dot(nb) one cell at a time; the loop vectorizes.
+// decisions are those of na.dot(nb) one cell at a time; the loop vectorizes (for AVX2 too).
 struct BoundaryRow {
   const float* before[7];
   const float* after[7];
 };
-void boundary_row(const BoundaryRow& r, std::size_t count, float cos_max, std::int32_t* __restrict hit) {
+GEOGRASP_AVX2_CLONES void boundary_row(const BoundaryRow& r, std::size_t count, float cos_max,
+                                       std::int32_t* __restrict hit) {
   const float *ua = r.before[0], *ub = r.after[0];
   const float *ax = r.before[1], *ay = r.before[2], *az = r.before[3];
   const float *bx = r.after[1], *by = r.after[2], *bz = r.after[3];
@@ -287,25 +301,17 @@ std::vector<std::vector<std::uint32_t>> split_cluster(const std::vector<Vec3>& p
     const std::size_t at = std::size_t(cv + r) * std::size_t(pw) + std::size_t(cu + r);
     for (int k3 = 0; k3 < 3; ++k3) padded[std::size_t(k3) * plane + at] = raw[k3];
   }
-  // The window's sums, a row of cells at a time over the padded planes, one coordinate at a time, in
-  // loops the compiler vectorizes: each cell adds the same terms in the same order as a loop over its
-  // own window (rows, then columns). Cells outside the cluster, and cells without a raw normal, add +0,
-  // which changes no sum (one that starts at +0 is never -0).
+  // The window's sums, a row of cells at a time over the padded planes, one coordinate at a time
+  // (window_sums). Cells outside the cluster, and cells without a raw normal, add +0, which changes no
+  // sum (one that starts at +0 is never -0).
   std::vector<float> sums(3 * std::size_t(W));
   for (int cv = 0; cv < Hh; ++cv) {
     const int a = lo[std::size_t(cv)], n_row = hi[std::size_t(cv)] - a + 1;
     if (n_row <= 0) continue;
-    for (int d = 0; d < 3; ++d) {
-      float* sum = sums.data() + std::size_t(d) * std::size_t(W);
-      std::fill(sum, sum + n_row, 0.0f);
-      for (int dv = 0; dv <= 2 * r; ++dv)
-        for (int du = 0; du <= 2 * r; ++du) {
-          // Padded row cv + dv is the patch's row cv + dv - r; padded column a + x + du its column a + x + du - r.
-          const float* in =
-              padded.data() + std::size_t(d) * plane + std::size_t(cv + dv) * std::size_t(pw) + std::size_t(a + du);
-          for (int x = 0; x < n_row; ++x) sum[x] += in[x];
-        }
-    }
+    // Padded row cv + dv is the patch's row cv + dv - r; padded column a + x + du its column a + x + du - r.
+    for (int d = 0; d < 3; ++d)
+      window_sums(padded.data() + std::size_t(d) * plane + std::size_t(cv) * std::size_t(pw) + std::size_t(a),
+                  std::size_t(pw), 2 * r + 1, n_row, sums.data() + std::size_t(d) * std::size_t(W));
     for (int x = 0; x < n_row; ++x) {
       const std::size_t i = std::size_t(cv) * std::size_t(W) + std::size_t(a + x);
       if (!patch.in[i]) continue;
