@@ -25,14 +25,19 @@ void cells_of(const float* __restrict x, const float* __restrict y, const float*
   }
 }
 
-// For count <= kRun points: their directions x / z and y / z, and seen[i] = 1 where the point is
-// finite and more than 5 cm in front of the camera (comparisons without a branch, which a NaN fails).
-void directions(const Vec3* p, std::size_t count, float* __restrict a, float* __restrict b,
-                std::uint32_t* __restrict seen) {
+// A run of count <= kRun points, coordinates apart, and seen[i] = 1 where point i is finite and more
+// than 5 cm in front of the camera (comparisons without a branch, which a NaN fails).
+struct Run {
+  std::size_t count = 0;
+  float x[kRun], y[kRun], z[kRun], u[kRun], v[kRun];
+  std::uint32_t seen[kRun];
+};
+void load_run(const Vec3* p, std::size_t count, Run& r) {
   constexpr float kBig = std::numeric_limits<float>::max();
-  float x[kRun], y[kRun], z[kRun];
-  for (std::size_t i = 0; i < count; ++i) x[i] = p[i].x(), y[i] = p[i].y(), z[i] = p[i].z();
-  for (std::size_t i = 0; i < count; ++i) a[i] = x[i] / z[i], b[i] = y[i] / z[i];
+  r.count = count;
+  for (std::size_t i = 0; i < count; ++i) r.x[i] = p[i].x(), r.y[i] = p[i].y(), r.z[i] = p[i].z();
+  const float* __restrict x = r.x, * __restrict y = r.y, * __restrict z = r.z;
+  std::uint32_t* __restrict seen = r.seen;
   for (std::size_t i = 0; i < count; ++i)
     seen[i] = std::uint32_t(x[i] >= -kBig) & std::uint32_t(x[i] <= kBig) & std::uint32_t(y[i] >= -kBig) &
               std::uint32_t(y[i] <= kBig) & std::uint32_t(z[i] > 0.05f) & std::uint32_t(z[i] <= kBig);
@@ -41,19 +46,18 @@ void directions(const Vec3* p, std::size_t count, float* __restrict a, float* __
 }  // namespace
 
 ViewDepth::ViewDepth(const std::vector<Vec3>& pts, float cell_rad) : cell_(cell_rad) {
-  // The directions once (two divisions a point), and the extent of the seen ones.
-  const std::size_t n = pts.size();
-  std::vector<float> a(n), b(n);
-  std::vector<std::uint32_t> seen(n);
+  // The extent of the seen points' directions (x / z, y / z): two divisions a point.
   float u_lo = std::numeric_limits<float>::max(), v_lo = u_lo, u_hi = -u_lo, v_hi = -u_lo;
+  Run r;
   std::uint32_t at[kRun];
-  for (std::size_t s = 0; s < n; s += kRun) {
-    const std::size_t count = std::min(kRun, n - s);
-    directions(pts.data() + s, count, a.data() + s, b.data() + s, seen.data() + s);
-    const std::size_t k = detail::kept_indices(seen.data() + s, count, std::uint32_t(s), at);
-    for (std::size_t j = 0; j < k; ++j)
-      u_lo = std::min(u_lo, a[at[j]]), u_hi = std::max(u_hi, a[at[j]]), v_lo = std::min(v_lo, b[at[j]]),
-      v_hi = std::max(v_hi, b[at[j]]);
+  for (std::size_t b = 0; b < pts.size(); b += kRun) {
+    load_run(pts.data() + b, std::min(kRun, pts.size() - b), r);
+    for (std::size_t i = 0; i < r.count; ++i) r.u[i] = r.x[i] / r.z[i], r.v[i] = r.y[i] / r.z[i];
+    const std::size_t k = detail::kept_indices(r.seen, r.count, 0, at);
+    for (std::size_t j = 0; j < k; ++j) {
+      const float u = r.u[at[j]], v = r.v[at[j]];
+      u_lo = std::min(u_lo, u), u_hi = std::max(u_hi, u), v_lo = std::min(v_lo, v), v_hi = std::max(v_hi, v);
+    }
   }
   // Directions beyond +-2 (63 degrees off the axis) are no camera's: clamp the grid's size.
   u_lo = std::clamp(u_lo, -2.0f, 2.0f), v_lo = std::clamp(v_lo, -2.0f, 2.0f);
@@ -62,26 +66,23 @@ ViewDepth::ViewDepth(const std::vector<Vec3>& pts, float cell_rad) : cell_(cell_
   u0_ = u_lo, v0_ = v_lo;
   width_ = int((u_hi - u_lo) / cell_) + 1, height_ = int((v_hi - v_lo) / cell_) + 1;
   cells_.assign(std::size_t(width_) * std::size_t(height_), -1.0f);
-  // Each seen point's cell ((x / z - u0) / cell, as nearest_z() computes it), the nearest z in each.
+  // Each seen point's cell, as nearest_z() computes it, and the nearest z in each cell.
   const float w = float(width_), h = float(height_);
-  float u[kRun], v[kRun];
   std::uint32_t in[kRun];
-  for (std::size_t s = 0; s < n; s += kRun) {
-    const std::size_t count = std::min(kRun, n - s);
-    const float* __restrict as = a.data() + s;
-    const float* __restrict bs = b.data() + s;
-    for (std::size_t i = 0; i < count; ++i) u[i] = (as[i] - u0_) / cell_, v[i] = (bs[i] - v0_) / cell_;
+  for (std::size_t b = 0; b < pts.size(); b += kRun) {
+    load_run(pts.data() + b, std::min(kRun, pts.size() - b), r);
+    cells_of(r.x, r.y, r.z, r.count, u0_, v0_, cell_, r.u, r.v);
     // Checked as floats: a point far outside the grid does not fit an int (found by fuzzing).
-    for (std::size_t i = 0; i < count; ++i)
-      in[i] = seen[s + i] & std::uint32_t(u[i] >= 0) & std::uint32_t(v[i] >= 0) & std::uint32_t(u[i] < w) &
-              std::uint32_t(v[i] < h);
-    const std::size_t k = detail::kept_indices(in, count, 0, at);
+    for (std::size_t i = 0; i < r.count; ++i)
+      in[i] = r.seen[i] & std::uint32_t(r.u[i] >= 0) & std::uint32_t(r.v[i] >= 0) & std::uint32_t(r.u[i] < w) &
+              std::uint32_t(r.v[i] < h);
+    const std::size_t k = detail::kept_indices(in, r.count, 0, at);
     for (std::size_t j = 0; j < k; ++j) {
       const std::uint32_t i = at[j];
-      float& z = cells_[std::size_t(int(v[i])) * std::size_t(width_) + std::size_t(int(u[i]))];
+      float& z = cells_[std::size_t(int(r.v[i])) * std::size_t(width_) + std::size_t(int(r.u[i]))];
       // Without a branch: neighbouring points share cells, and which is nearer is a coin toss.
-      const float was = z, zi = pts[s + i].z();
-      z = was < 0 || zi < was ? zi : was;
+      const float was = z;
+      z = was < 0 || r.z[i] < was ? r.z[i] : was;
     }
   }
 }
