@@ -3,8 +3,26 @@
 #include <algorithm>
 
 #include "core/geometry.hpp"
+#include "kernels/runs.hpp"
+#include "kernels/simd.hpp"
 
 namespace geograsp {
+
+namespace {
+
+// in[i] = 1 where (x[i], y[i], z[i]) lies within r2 of q, its squared distance added as Eigen's
+// (p - q).squaredNorm() does, x^2 + (y^2 + z^2), so that the same points are kept; without a branch,
+// in a loop that vectorizes (for AVX2 too).
+GEOGRASP_AVX2_CLONES void within(const float* __restrict x, const float* __restrict y, const float* __restrict z,
+                                 std::size_t count, float qx, float qy, float qz, float r2,
+                                 std::uint32_t* __restrict in) {
+  for (std::size_t i = 0; i < count; ++i) {
+    const float dx = x[i] - qx, dy = y[i] - qy, dz = z[i] - qz;
+    in[i] = std::uint32_t(dx * dx + (dy * dy + dz * dz) <= r2);
+  }
+}
+
+}  // namespace
 
 SurfacePool::SurfacePool(const std::vector<Vec3>& points, const std::vector<std::uint32_t>& pool)
     : points_(points), pool_(pool), x_(pool.size()), y_(pool.size()), z_(pool.size()) {
@@ -17,15 +35,14 @@ SurfacePool::SurfacePool(const std::vector<Vec3>& points, const std::vector<std:
 SurfacePoint SurfacePool::estimate(const Vec3& q, float radius_m, const Vec3& viewpoint) const {
   SurfacePoint s;
   const float r2 = radius_m * radius_m;
-  // The neighbours in pool order, kept by counting (no branch). The squared distance adds its terms
-  // as Eigen's (p - q).squaredNorm() does, x^2 + (y^2 + z^2), so the same points are kept.
+  // The neighbours in pool order: a run at a time, the test vectorized (within), then the kept ones.
   std::vector<std::uint32_t> near(pool_.size());
   std::size_t count = 0;
-  const float qx = q.x(), qy = q.y(), qz = q.z();
-  for (std::size_t k = 0; k < pool_.size(); ++k) {
-    const float dx = x_[k] - qx, dy = y_[k] - qy, dz = z_[k] - qz;
-    near[count] = pool_[k];
-    count += dx * dx + (dy * dy + dz * dz) <= r2;
+  std::uint32_t in[detail::kRun];
+  for (std::size_t b = 0; b < pool_.size(); b += detail::kRun) {
+    const std::size_t run = std::min(detail::kRun, pool_.size() - b);
+    within(x_.data() + b, y_.data() + b, z_.data() + b, run, q.x(), q.y(), q.z(), r2, in);
+    count += detail::kept_items(in, run, pool_.data() + b, near.data() + count);
   }
   near.resize(count);
   s.neighbours = std::uint32_t(count);

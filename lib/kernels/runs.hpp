@@ -18,4 +18,12 @@ inline std::size_t kept_indices(const std::uint32_t* keep, std::size_t count, st
   return n;
 }
 
+/// The same for items[i]: writes the kept items[i] into out, in order; returns how many.
+inline std::size_t kept_items(const std::uint32_t* keep, std::size_t count, const std::uint32_t* items,
+                              std::uint32_t* out) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < count; ++i) out[n] = items[i], n += keep[i];
+  return n;
+}
+
 }  // namespace geograsp::detail
