@@ -2,6 +2,8 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
 
 namespace geograsp {
 
@@ -40,9 +42,51 @@ float cross(const Eigen::Vector2f& o, const Eigen::Vector2f& a, const Eigen::Vec
 }
 }  // namespace
 
-std::vector<Eigen::Vector2f> convex_hull(std::vector<Eigen::Vector2f> p) {
+namespace {
+
+// A float's bits as an unsigned integer that orders as the float does (-0 as +0, which compare equal).
+std::uint64_t order_key(float f) {
+  if (f == 0) f = 0;
+  std::uint32_t b;
+  std::memcpy(&b, &f, sizeof b);
+  return (b & 0x80000000u) ? ~b : (b | 0x80000000u);
+}
+
+// p sorted by x, then y: for many points by their keys (x's, then y's), least significant byte first,
+// each pass stable (about twice as fast as std::sort from a thousand points: no branch to mispredict);
+// points that compare equal are equal (up to the sign of a zero), so either order gives the same hull.
+void sort_by_x_then_y(std::vector<Eigen::Vector2f>& p) {
   using P2 = Eigen::Vector2f;
-  std::sort(p.begin(), p.end(), [](const P2& a, const P2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  const std::size_t n = p.size();
+  if (n < 1024) {
+    std::sort(p.begin(), p.end(),
+              [](const P2& a, const P2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+    return;
+  }
+  std::vector<std::uint64_t> key(n), key2(n);
+  std::vector<std::uint32_t> at(n), at2(n);
+  for (std::size_t i = 0; i < n; ++i)
+    key[i] = order_key(p[i].x()) << 32 | order_key(p[i].y()), at[i] = std::uint32_t(i);
+  for (int shift = 0; shift < 64; shift += 8) {
+    std::uint32_t start[257] = {};
+    for (std::size_t i = 0; i < n; ++i) ++start[((key[i] >> shift) & 255) + 1];
+    if (start[((key[0] >> shift) & 255) + 1] == n) continue;  // one digit for all: the order stands
+    for (int d = 0; d < 256; ++d) start[d + 1] += start[d];
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint32_t to = start[(key[i] >> shift) & 255]++;
+      key2[to] = key[i], at2[to] = at[i];
+    }
+    key.swap(key2), at.swap(at2);
+  }
+  std::vector<P2> sorted(n);
+  for (std::size_t i = 0; i < n; ++i) sorted[i] = p[at[i]];
+  p.swap(sorted);
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector2f> convex_hull(std::vector<Eigen::Vector2f> p) {
+  sort_by_x_then_y(p);
   return convex_hull_of_sorted(p);
 }
 

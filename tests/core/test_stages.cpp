@@ -15,6 +15,7 @@
 
 #include "core/clusters.hpp"
 #include "core/crop.hpp"
+#include "core/geometry.hpp"
 #include "core/grasping_areas.hpp"
 #include "core/object_axis.hpp"
 #include "core/outliers.hpp"
@@ -71,9 +72,19 @@ TEST_CASE("crop decides as the double bounds do, point by point", "[stages]") {
   // either side of them, with non-finite and out-of-range coordinates mixed in, over several runs.
   std::mt19937 rng(3);
   const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
-  const std::vector<float> special = {0.1f, std::nextafter(0.1f, 1.0f), std::nextafter(0.1f, 0.0f),
-                                      0.7f, std::nextafter(0.7f, 1.0f), std::nextafter(0.7f, 0.0f),
-                                      -0.25f, nan, inf, -inf, 999.0f, 1001.0f, -1001.0f};
+  const std::vector<float> special = {0.1f,
+                                      std::nextafter(0.1f, 1.0f),
+                                      std::nextafter(0.1f, 0.0f),
+                                      0.7f,
+                                      std::nextafter(0.7f, 1.0f),
+                                      std::nextafter(0.7f, 0.0f),
+                                      -0.25f,
+                                      nan,
+                                      inf,
+                                      -inf,
+                                      999.0f,
+                                      1001.0f,
+                                      -1001.0f};
   std::uniform_int_distribution<std::size_t> pick(0, special.size() - 1);
   std::uniform_real_distribution<float> u(-1.2f, 1.8f);
   std::bernoulli_distribution use_special(0.3);
@@ -102,6 +113,34 @@ TEST_CASE("crop decides as the double bounds do, point by point", "[stages]") {
   CHECK(crop(pts, box) == plain(box));
   box.min_x_m = std::numeric_limits<double>::quiet_NaN();  // a NaN bound bounds nothing
   CHECK(crop(pts, box) == plain(box));
+}
+
+TEST_CASE("convex hull: many points sorted by their keys give the hull the comparison sort gives", "[stages]") {
+  // Above a thousand points the hull sorts by integer keys; the comparison sort is the reference.
+  // Repeated points, both zeros and negative coordinates are among them.
+  using P2 = Eigen::Vector2f;
+  std::mt19937 rng(11);
+  std::normal_distribution<float> g(0.0f, 0.03f);
+  std::uniform_int_distribution<int> grid(-20, 20);
+  for (std::size_t n : {1023u, 1024u, 3000u}) {
+    std::vector<P2> p;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (i % 5 == 0)
+        p.emplace_back(float(grid(rng)) * 0.001f, float(grid(rng)) * 0.001f);  // coarse: many repeats
+      else if (i % 7 == 0)
+        p.emplace_back(i % 2 ? -0.0f : 0.0f, g(rng));
+      else
+        p.emplace_back(g(rng), g(rng));
+    }
+    std::vector<P2> sorted = p;
+    std::sort(sorted.begin(), sorted.end(),
+              [](const P2& a, const P2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+    const std::vector<P2> hull = convex_hull(p), reference = convex_hull_of_sorted(sorted);
+    INFO(n << " points");
+    REQUIRE(hull.size() == reference.size());
+    CHECK(hull.size() >= 3);
+    for (std::size_t i = 0; i < hull.size(); ++i) CHECK(hull[i] == reference[i]);
+  }
 }
 
 TEST_CASE("RANSAC finds a noisy plane among clutter, the same way every time", "[stages]") {
@@ -581,7 +620,8 @@ TEST_CASE("distance sums do not depend on the order of their terms", "[stages]")
 TEST_CASE("one thread or two: the same result", "[stages]") {
   // milk is one object: its outlier filter is shared between the threads. The convex split runs its
   // clusters on the threads (gpd's mug: on the grid an unorganized cloud is projected onto).
-  for (const std::string name : {"osd_learn33.pcd", "osd_learn40.pcd", "osd_learn20.pcd", "milk.pcd", "gpd_table_mug.pcd"}) {
+  for (const std::string name :
+       {"osd_learn33.pcd", "osd_learn40.pcd", "osd_learn20.pcd", "milk.pcd", "gpd_table_mug.pcd"}) {
     const test::Run one = test::run_file(test::sample(name), {"compute.threads=1", "output.timings=false"});
     const test::Run two = test::run_file(test::sample(name), {"compute.threads=2", "output.timings=false"});
     REQUIRE(one.result.objects.size() == two.result.objects.size());
