@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "kernels/runs.hpp"
+#include "kernels/simd.hpp"
 
 namespace geograsp {
 
@@ -16,9 +17,11 @@ using detail::kRun;
 // both building and reading the grid) run in plain loops the compiler vectorizes. A packed division
 // rounds as a single one does: the same cells as one point at a time.
 
-// (x / z - u0) / cell and (y / z - v0) / cell for count <= kRun points.
-void cells_of(const float* __restrict x, const float* __restrict y, const float* __restrict z, std::size_t count,
-              float u0, float v0, float cell, float* __restrict u, float* __restrict v) {
+// (x / z - u0) / cell and (y / z - v0) / cell for count <= kRun points (for AVX2 too: eight divisions
+// at a time, each rounded as one alone).
+GEOGRASP_AVX2_CLONES void cells_of(const float* __restrict x, const float* __restrict y, const float* __restrict z,
+                                   std::size_t count, float u0, float v0, float cell, float* __restrict u,
+                                   float* __restrict v) {
   for (std::size_t i = 0; i < count; ++i) {
     u[i] = (x[i] / z[i] - u0) / cell;
     v[i] = (y[i] / z[i] - v0) / cell;
