@@ -14,11 +14,10 @@ namespace {
 using detail::kRun;
 
 // Points go through the grid in runs, their coordinates apart, so that the divisions (the cost of
-// both building and reading the grid) run in plain loops the compiler vectorizes. A packed division
-// rounds as a single one does: the same cells as one point at a time.
+// both building and reading the grid) run in plain loops the compiler vectorizes, for AVX2 too. A
+// packed division rounds as a single one does: the same cells as one point at a time.
 
-// (x / z - u0) / cell and (y / z - v0) / cell for count <= kRun points (for AVX2 too: eight divisions
-// at a time, each rounded as one alone).
+// (x / z - u0) / cell and (y / z - v0) / cell for count <= kRun points.
 GEOGRASP_AVX2_CLONES void cells_of(const float* __restrict x, const float* __restrict y, const float* __restrict z,
                                    std::size_t count, float u0, float v0, float cell, float* __restrict u,
                                    float* __restrict v) {

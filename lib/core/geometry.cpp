@@ -40,9 +40,6 @@ namespace {
 float cross(const Eigen::Vector2f& o, const Eigen::Vector2f& a, const Eigen::Vector2f& b) {
   return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
 }
-}  // namespace
-
-namespace {
 
 // A float's bits as an unsigned integer that orders as the float does (-0 as +0, which compare equal).
 std::uint64_t order_key(float f) {
