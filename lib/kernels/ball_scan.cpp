@@ -74,15 +74,54 @@ __attribute__((target("avx2"))) ScanSplit ball_scan_avx2(const ScanPoints& p, co
   return {n_inner, n_ring};
 }
 
+
+// The same with AVX-512: eight distances per instruction, the chosen ones moved to the front by the
+// processor's own compression.
+__attribute__((target("avx512f,popcnt"))) ScanSplit ball_scan_avx512(const ScanPoints& p, const ScanRun* runs,
+                                                                    std::size_t n_runs, const ScanQuery& q,
+                                                                    double inner2, double outer2, double* inner,
+                                                                    double* ring) {
+  const __m512d qx = _mm512_set1_pd(q.x), qy = _mm512_set1_pd(q.y), qz = _mm512_set1_pd(q.z);
+  const __m512d in2 = _mm512_set1_pd(inner2), out2 = _mm512_set1_pd(outer2);
+  std::size_t n_inner = 0, n_ring = 0;
+  for (std::size_t r = 0; r < n_runs; ++r)
+    for (std::uint32_t j = runs[r].begin; j < runs[r].end; j += 8) {
+      const __m512d dx = _mm512_sub_pd(_mm512_loadu_pd(p.x + j), qx);
+      const __m512d dy = _mm512_sub_pd(_mm512_loadu_pd(p.y + j), qy);
+      const __m512d dz = _mm512_sub_pd(_mm512_loadu_pd(p.z + j), qz);
+      const __m512d d2 =
+          _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
+      const std::uint32_t left = runs[r].end - j;
+      const __mmask8 valid = __mmask8(left >= 8 ? 0xFF : (1u << left) - 1);
+      const __mmask8 in_ball = _mm512_mask_cmp_pd_mask(valid, d2, out2, _CMP_LE_OQ);
+      const __mmask8 in_inner = _mm512_mask_cmp_pd_mask(in_ball, d2, in2, _CMP_LE_OQ);
+      const __mmask8 in_ring = __mmask8(in_ball & ~in_inner);
+      _mm512_storeu_pd(inner + n_inner, _mm512_maskz_compress_pd(in_inner, d2));
+      _mm512_storeu_pd(ring + n_ring, _mm512_maskz_compress_pd(in_ring, d2));
+      n_inner += std::size_t(__builtin_popcount(in_inner)), n_ring += std::size_t(__builtin_popcount(in_ring));
+    }
+  return {n_inner, n_ring};
+}
+
 }  // namespace
 #endif
 
 BallScan ball_scan(bool allow_simd) {
 #ifdef GEOGRASP_AVX2
+  if (allow_simd && __builtin_cpu_supports("avx512f")) return ball_scan_avx512;
   if (allow_simd && __builtin_cpu_supports("avx2")) return ball_scan_avx2;
 #endif
   (void)allow_simd;
   return ball_scan_scalar;
+}
+
+std::vector<std::pair<const char*, BallScan>> ball_scans() {
+  std::vector<std::pair<const char*, BallScan>> out = {{"scalar", ball_scan_scalar}};
+#ifdef GEOGRASP_AVX2
+  if (__builtin_cpu_supports("avx2")) out.emplace_back("avx2", ball_scan_avx2);
+  if (__builtin_cpu_supports("avx512f")) out.emplace_back("avx512", ball_scan_avx512);
+#endif
+  return out;
 }
 
 }  // namespace geograsp::detail

@@ -1,12 +1,14 @@
 // The outlier filter's inner loop: squared distances from a query to the
 // points of a window (runs of the cell order), split at two radii. A scalar
-// version and, where the processor has it, an AVX2 one (four distances per
-// instruction); both do the same operations in the same order, so their
-// results are the same bit for bit (tested).
+// version and, where the processor has them, an AVX2 one (four distances per
+// instruction) and an AVX-512 one (eight); all do the same operations in the
+// same order, so their results are the same bit for bit (tested).
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <utility>
+#include <vector>
 
 namespace geograsp::detail {
 
@@ -24,7 +26,7 @@ struct ScanQuery {
 struct ScanSplit {
   std::size_t inner, ring;
 };
-constexpr std::size_t kScanPadding = 4;
+constexpr std::size_t kScanPadding = 8;
 
 /// Squared distances d2 from q to the points of the runs: those with
 /// d2 <= inner2 into inner, those with inner2 < d2 <= outer2 into ring, in
@@ -34,8 +36,10 @@ using BallScan = ScanSplit (*)(const ScanPoints& p, const ScanRun* runs, std::si
 
 ScanSplit ball_scan_scalar(const ScanPoints& p, const ScanRun* runs, std::size_t n_runs, const ScanQuery& q,
                            double inner2, double outer2, double* inner, double* ring);
-/// The fastest version this processor runs (the AVX2 one where it can); the
-/// scalar one when `allow_simd` is false (tests compare the two).
+/// The fastest version this processor runs (AVX-512, else AVX2, else scalar);
+/// the scalar one when `allow_simd` is false.
 BallScan ball_scan(bool allow_simd = true);
+/// Every version this processor runs, named, the scalar one first (for tests).
+std::vector<std::pair<const char*, BallScan>> ball_scans();
 
 }  // namespace geograsp::detail

@@ -559,7 +559,7 @@ TEST_CASE("image-plane grid k-NN sums equal the k-d tree's, or decline", "[stage
   CHECK_FALSE(detail::ViewGrid::usable({Vec3(0, 0, 1), Vec3(0, 0, 0.01f)}));  // too near the camera
 }
 
-TEST_CASE("the SIMD distance scan finds what the scalar one does, in the same order", "[stages]") {
+TEST_CASE("each SIMD distance scan finds what the scalar one does, in the same order", "[stages]") {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-1, 1);
   const std::size_t n = 64;
@@ -567,31 +567,40 @@ TEST_CASE("the SIMD distance scan finds what the scalar one does, in the same or
   for (std::size_t i = 0; i < n; ++i) x[i] = u(rng), y[i] = u(rng), z[i] = u(rng);
   x[5] = x[6], y[5] = y[6], z[5] = z[6];  // a tie
   const detail::ScanPoints p{x.data(), y.data(), z.data()};
-  const detail::BallScan simd = detail::ball_scan(true), scalar = detail::ball_scan(false);
+  const detail::BallScan scalar = detail::ball_scan(false);
+  const auto versions = detail::ball_scans();  // the scalar one, then those this processor runs
+  REQUIRE(versions.front().second == scalar);
   std::vector<double> in_a(n + detail::kScanPadding), ring_a(in_a), in_b(in_a), ring_b(in_a);
   for (int t = 0; t < 500; ++t) {
-    // Runs of every length 0-9 at any start (the last reaching the array's end), radii around the points.
+    // Runs of every length 0-17 at any start (the last reaching the array's end), radii around the points.
     std::vector<detail::ScanRun> runs;
     for (int r = 0; r < 4; ++r) {
-      const std::uint32_t len = std::uint32_t(rng() % 10), begin = std::uint32_t(rng() % (n - len + 1));
+      const std::uint32_t len = std::uint32_t(rng() % 18), begin = std::uint32_t(rng() % (n - len + 1));
       runs.push_back({begin, begin + len});
     }
     if (t % 7 == 0) runs.push_back({std::uint32_t(n - 3), std::uint32_t(n)});
     const detail::ScanQuery q{x[rng() % n], y[rng() % n], 0.5 * u(rng)};
-    const double outer2 = 2 * (u(rng) + 1), inner2 = t % 5 == 0 ? 0.0 : outer2 * (u(rng) + 1) / 2;
-    const detail::ScanSplit a = simd(p, runs.data(), runs.size(), q, inner2, outer2, in_a.data(), ring_a.data());
+    const auto d2_of = [&](std::uint32_t j) {
+      const double dx = x[j] - q.x, dy = y[j] - q.y, dz = z[j] - q.z;
+      return dx * dx + dy * dy + dz * dz;
+    };
+    double outer2 = 2 * (u(rng) + 1), inner2 = t % 5 == 0 ? 0.0 : outer2 * (u(rng) + 1) / 2;
+    // Radii exactly at the distances of points the runs hold: a point on either is inside (d2 <= r^2).
+    if (t % 3 == 0 && runs[0].end > runs[0].begin && runs[1].end > runs[1].begin)
+      inner2 = d2_of(runs[0].begin), outer2 = std::max(inner2, d2_of(runs[1].end - 1));
     const detail::ScanSplit b = scalar(p, runs.data(), runs.size(), q, inner2, outer2, in_b.data(), ring_b.data());
-    REQUIRE(a.inner == b.inner);
-    REQUIRE(a.ring == b.ring);
-    REQUIRE(std::equal(in_a.begin(), in_a.begin() + std::ptrdiff_t(a.inner), in_b.begin()));
-    REQUIRE(std::equal(ring_a.begin(), ring_a.begin() + std::ptrdiff_t(a.ring), ring_b.begin()));
     std::size_t total = 0;  // every point of the runs within the outer radius, once
     for (const detail::ScanRun& r : runs)
-      for (std::uint32_t j = r.begin; j < r.end; ++j) {
-        const double dx = x[j] - q.x, dy = y[j] - q.y, dz = z[j] - q.z;
-        total += dx * dx + dy * dy + dz * dz <= outer2;
-      }
-    REQUIRE(a.inner + a.ring == total);
+      for (std::uint32_t j = r.begin; j < r.end; ++j) total += d2_of(j) <= outer2;
+    REQUIRE(b.inner + b.ring == total);
+    for (const auto& [name, simd] : versions) {
+      INFO("version " << name);
+      const detail::ScanSplit a = simd(p, runs.data(), runs.size(), q, inner2, outer2, in_a.data(), ring_a.data());
+      REQUIRE(a.inner == b.inner);
+      REQUIRE(a.ring == b.ring);
+      REQUIRE(std::equal(in_a.begin(), in_a.begin() + std::ptrdiff_t(a.inner), in_b.begin()));
+      REQUIRE(std::equal(ring_a.begin(), ring_a.begin() + std::ptrdiff_t(a.ring), ring_b.begin()));
+    }
   }
 }
 
