@@ -50,9 +50,9 @@ __attribute__((target("avx2"))) inline void append(double* out, std::size_t& n, 
   n += kCompaction.count[mask];
 }
 
-__attribute__((target("avx2"))) ScanSplit ball_scan_avx2(const ScanPoints& p, const ScanRun* runs,
-                                                         std::size_t n_runs, const ScanQuery& q, double inner2,
-                                                         double outer2, double* inner, double* ring) {
+__attribute__((target("avx2"))) ScanSplit ball_scan_avx2(const ScanPoints& p, const ScanRun* runs, std::size_t n_runs,
+                                                         const ScanQuery& q, double inner2, double outer2,
+                                                         double* inner, double* ring) {
   const __m256d qx = _mm256_set1_pd(q.x), qy = _mm256_set1_pd(q.y), qz = _mm256_set1_pd(q.z);
   const __m256d in2 = _mm256_set1_pd(inner2), out2 = _mm256_set1_pd(outer2);
   std::size_t n_inner = 0, n_ring = 0;
@@ -74,13 +74,12 @@ __attribute__((target("avx2"))) ScanSplit ball_scan_avx2(const ScanPoints& p, co
   return {n_inner, n_ring};
 }
 
-
 // The same with AVX-512: eight distances per instruction, the chosen ones moved to the front by the
 // processor's own compression.
 __attribute__((target("avx512f,popcnt"))) ScanSplit ball_scan_avx512(const ScanPoints& p, const ScanRun* runs,
-                                                                    std::size_t n_runs, const ScanQuery& q,
-                                                                    double inner2, double outer2, double* inner,
-                                                                    double* ring) {
+                                                                     std::size_t n_runs, const ScanQuery& q,
+                                                                     double inner2, double outer2, double* inner,
+                                                                     double* ring) {
   const __m512d qx = _mm512_set1_pd(q.x), qy = _mm512_set1_pd(q.y), qz = _mm512_set1_pd(q.z);
   const __m512d in2 = _mm512_set1_pd(inner2), out2 = _mm512_set1_pd(outer2);
   std::size_t n_inner = 0, n_ring = 0;
