@@ -5,7 +5,9 @@
 // touch meet in a valley: the surface normals on either side turn towards each
 // other. A pixel is on such a boundary when the normals `normal_step_px` pixels
 // before and after it, along a row or a column, differ by more than
-// `concavity_rad` and turn towards each other; boundary pixels split the
+// `concavity_rad`, and by more than `roughness_factor` times the cluster's
+// median turn (a rough or noisy surface folds a little everywhere), and turn
+// towards each other; boundary pixels split the
 // cluster's pixels into regions (4-connected, depth-continuous), and join the
 // region next to them afterwards. Regions below min_points join the neighbour
 // they touch most; a cluster whose pieces all stay below it is kept whole (the

@@ -434,3 +434,21 @@ TEST_CASE("points held elsewhere (PointsView, packed or padded) give the cloud's
     }
   }
 }
+
+TEST_CASE("convex on a rough scene: a boundary must turn by more than its cluster's own roughness",
+          "[real][clusters]") {
+  // haf_table1_zup's lumpy objects: their normals turn by a median of 13-22 degrees between pixels 4
+  // apart (OSD's objects 8-12), and at the pixel's scale alone the split cuts a ring-shaped one into five
+  // pieces and a standing one into two. PCL's LCCP gives 12 objects; Euclidean clusters 11, merging
+  // two pairs of touching objects.
+  const std::string haf = test::sample("haf_table1_zup.pcd");
+  const test::Run whole = test::run_file(haf, {}, "config/haf-zup.json");
+  const test::Run pixel = test::run_file(haf, {"cluster.roughness_factor=0"}, "config/haf-zup.json");
+  CHECK(whole.result.objects.size() >= 12);
+  CHECK(whole.result.objects.size() <= 13);
+  CHECK(pixel.result.objects.size() >= whole.result.objects.size() + 4);
+  // A rendered bunny lying on its side, one object by its truth: whole, where the pixel's scale cuts it.
+  const std::string bunny = test::source_path("data/samples/objects/bunny_lying_x.pcd");
+  CHECK(test::run_file(bunny).result.objects.size() == 1);
+  CHECK(test::run_file(bunny, {"cluster.roughness_factor=0"}).result.objects.size() == 2);
+}

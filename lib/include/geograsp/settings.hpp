@@ -58,6 +58,7 @@ struct ClusterSettings {
   std::int64_t min_points = 200;
   std::int64_t max_points = 1'000'000;
   double concavity_rad = 0.5;         ///< convex: normals turning towards each other by more: a boundary
+  double roughness_factor = 2.4;      ///< convex: ... and by more than this times the cluster's median turn
   std::int64_t normal_step_px = 2;    ///< convex: pixels between the compared normals and the pixel judged
   std::int64_t normal_window_px = 5;  ///< convex: pixel normals averaged over this square window
   double convex_cell_rad = 0.002;     ///< convex, unorganized clouds: the image grid they are projected onto
@@ -261,6 +262,12 @@ void for_each_param(S& s, F&& f) {
     ParamSpec{"rad", "convex: a pixel is on a boundary when the normals cluster.normal_step_px before and after it "
                      "turn towards each other by more than this.",
               0, 3.1416, true});
+  f("cluster.roughness_factor", s.cluster.roughness_factor,
+    ParamSpec{"", "convex: a boundary's normals must also turn by more than this many times the cluster's roughness: "
+                  "the median turn, over every other row of the cluster's pixels, between the normals "
+                  "cluster.normal_step_px before and after each along its row and its column: on a rough or noisy "
+                  "surface only a deeper valley cuts. 0: cluster.concavity_rad alone.",
+              0, 10});
   f("cluster.normal_step_px", s.cluster.normal_step_px,
     ParamSpec{"px", "convex: distance, in pixels, from a pixel to the two normals compared.", 1, 50});
   f("cluster.normal_window_px", s.cluster.normal_window_px,
