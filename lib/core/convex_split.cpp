@@ -360,7 +360,7 @@ std::vector<std::vector<std::uint32_t>> split_cluster(const std::vector<Vec3>& p
         for (const std::vector<float>* dots : {&along, &across})
           for (int x = 0; x < n_row; ++x) {
             const float dot = (*dots)[std::size_t(x)];
-            if (dot > 1.5f) continue;
+            if (!(dot <= 1.5f)) continue;  // no pair there (2), or a NaN normal
             ++histogram[std::size_t(std::clamp(int((dot + 1.0f) * (kBins / 2)), 0, kBins - 1))];
             ++pairs;
           }
