@@ -259,6 +259,50 @@ GEOGRASP_AVX2_CLONES void boundary_row(const BoundaryRow& r, std::size_t count, 
   }
 }
 
+// The cos of factor times a cluster's roughness: the median turn between the normals k pixels before
+// and after its cells, along rows and columns, in every other row (from a histogram of the dot
+// products, bins 1/2048 wide); 1 when no cell has both. `planes` are the boundary test's: use, then
+// the normals' x, y and z, each gplane long, rows gw wide, g cells of padding; lo, hi each row's first
+// and last cell.
+float roughness_cos(const float* planes, std::size_t gplane, int gw, int g, int k, const std::vector<int>& lo,
+                    const std::vector<int>& hi, double factor) {
+  constexpr int kBins = 4096;
+  std::vector<std::uint32_t> histogram(kBins, 0);
+  const std::size_t w = std::size_t(gw);
+  std::vector<float> along(w), across(w);
+  std::size_t pairs = 0;
+  const float *use = planes, *nx = use + gplane, *ny = nx + gplane, *nz = ny + gplane;
+  const std::ptrdiff_t h_off = k, v_off = std::ptrdiff_t(k) * gw;
+  for (std::size_t cv = 0; cv < lo.size(); cv += 2) {
+    const int a = lo[cv], n_row = hi[cv] - a + 1;
+    if (n_row <= 0) continue;
+    const std::ptrdiff_t base = std::ptrdiff_t(cv + std::size_t(g)) * gw + a + g;
+    // Dot products where both normals are usable, 2 (out of range) elsewhere: a loop that vectorizes.
+    for (int x = 0; x < n_row; ++x) {
+      const std::ptrdiff_t at = base + x;
+      const std::ptrdiff_t l = at - h_off, r = at + h_off, u = at - v_off, d = at + v_off;
+      const float dh = nx[l] * nx[r] + (ny[l] * ny[r] + nz[l] * nz[r]);
+      const float dv = nx[u] * nx[d] + (ny[u] * ny[d] + nz[u] * nz[d]);
+      along[std::size_t(x)] = use[l] * use[r] > 0 ? dh : 2.0f;
+      across[std::size_t(x)] = use[u] * use[d] > 0 ? dv : 2.0f;
+    }
+    for (const std::vector<float>* dots : {&along, &across})
+      for (int x = 0; x < n_row; ++x) {
+        const float dot = (*dots)[std::size_t(x)];
+        if (!(dot <= 1.5f)) continue;  // no pair there (2), or a NaN normal
+        ++histogram[std::size_t(std::clamp(int((dot + 1.0f) * (kBins / 2)), 0, kBins - 1))];
+        ++pairs;
+      }
+  }
+  if (pairs == 0) return 1.0f;
+  // The median's bin, counted from the largest dot products (the smallest turns).
+  std::size_t seen = 0;
+  int bin = kBins - 1;
+  for (; bin > 0 && 2 * (seen + histogram[std::size_t(bin)]) <= pairs; --bin) seen += histogram[std::size_t(bin)];
+  const double turn = std::acos(std::clamp(double(bin) / (kBins / 2) - 1.0, -1.0, 1.0));
+  return float(std::cos(std::min(M_PI, factor * turn)));
+}
+
 // One cluster's pieces (pixel indices, each ascending), before the size limits.
 std::vector<std::vector<std::uint32_t>> split_cluster(const std::vector<Vec3>& pts, std::uint32_t width,
                                                       std::uint32_t height, const std::vector<std::uint32_t>& pixels,
@@ -333,47 +377,11 @@ std::vector<std::vector<std::uint32_t>> split_cluster(const std::vector<Vec3>& p
       for (int d = 0; d < 3; ++d)
         planes[std::size_t(1 + d) * gplane + at] = normal[i][d], planes[std::size_t(4 + d) * gplane + at] = p[i][d];
     }
-    // The cluster's own roughness: the median turn between the normals k pixels before and after its
-    // cells, along rows and columns, in every other row (from a histogram of the dot products, bins
-    // 1/2048 wide); a boundary must also turn by more than roughness_factor times it.
-    float cos_cluster = cos_max;
-    if (s.roughness_factor > 0) {
-      constexpr int kBins = 4096;
-      std::vector<std::uint32_t> histogram(kBins, 0);
-      std::vector<float> along(static_cast<std::size_t>(W)), across(static_cast<std::size_t>(W));
-      std::size_t pairs = 0;
-      const float *nx = planes.data() + gplane, *ny = nx + gplane, *nz = ny + gplane;
-      const std::ptrdiff_t h_off = k, v_off = std::ptrdiff_t(k) * gw;
-      for (int cv = 0; cv < Hh; cv += 2) {
-        const int a = lo[std::size_t(cv)], n_row = hi[std::size_t(cv)] - a + 1;
-        if (n_row <= 0) continue;
-        const std::ptrdiff_t base = std::ptrdiff_t(cv + g) * gw + a + g;
-        // Dot products where both normals are usable, 2 (out of range) elsewhere: a loop that vectorizes.
-        for (int x = 0; x < n_row; ++x) {
-          const std::ptrdiff_t at = base + x;
-          const std::ptrdiff_t l = at - h_off, r = at + h_off, u = at - v_off, d = at + v_off;
-          const float dh = nx[l] * nx[r] + (ny[l] * ny[r] + nz[l] * nz[r]);
-          const float dv = nx[u] * nx[d] + (ny[u] * ny[d] + nz[u] * nz[d]);
-          along[std::size_t(x)] = use[l] * use[r] > 0 ? dh : 2.0f;
-          across[std::size_t(x)] = use[u] * use[d] > 0 ? dv : 2.0f;
-        }
-        for (const std::vector<float>* dots : {&along, &across})
-          for (int x = 0; x < n_row; ++x) {
-            const float dot = (*dots)[std::size_t(x)];
-            if (!(dot <= 1.5f)) continue;  // no pair there (2), or a NaN normal
-            ++histogram[std::size_t(std::clamp(int((dot + 1.0f) * (kBins / 2)), 0, kBins - 1))];
-            ++pairs;
-          }
-      }
-      // The median's bin, counted from the largest dot products (the smallest turns).
-      std::size_t seen = 0;
-      int bin = kBins - 1;
-      for (; bin > 0 && 2 * (seen + histogram[std::size_t(bin)]) <= pairs; --bin) seen += histogram[std::size_t(bin)];
-      if (pairs > 0) {
-        const double turn = std::acos(std::clamp(double(bin) / (kBins / 2) - 1.0, -1.0, 1.0));
-        cos_cluster = std::min(cos_max, float(std::cos(std::min(M_PI, s.roughness_factor * turn))));
-      }
-    }
+    // A boundary must also turn by more than roughness_factor times the cluster's own roughness.
+    const float cos_cluster =
+        s.roughness_factor > 0
+            ? std::min(cos_max, roughness_cos(planes.data(), gplane, gw, g, k, lo, hi, s.roughness_factor))
+            : cos_max;
     std::vector<std::int32_t> hit(static_cast<std::size_t>(W));
     for (int cv = 0; cv < Hh; ++cv) {
       const int a = lo[std::size_t(cv)], n_row = hi[std::size_t(cv)] - a + 1;
