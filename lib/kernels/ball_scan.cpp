@@ -105,15 +105,6 @@ __attribute__((target("avx512f,popcnt"))) ScanSplit ball_scan_avx512(const ScanP
 }  // namespace
 #endif
 
-BallScan ball_scan(bool allow_simd) {
-#ifdef GEOGRASP_AVX2
-  if (allow_simd && __builtin_cpu_supports("avx512f")) return ball_scan_avx512;
-  if (allow_simd && __builtin_cpu_supports("avx2")) return ball_scan_avx2;
-#endif
-  (void)allow_simd;
-  return ball_scan_scalar;
-}
-
 std::vector<std::pair<const char*, BallScan>> ball_scans() {
   std::vector<std::pair<const char*, BallScan>> out = {{"scalar", ball_scan_scalar}};
 #ifdef GEOGRASP_AVX2
@@ -121,6 +112,10 @@ std::vector<std::pair<const char*, BallScan>> ball_scans() {
   if (__builtin_cpu_supports("avx512f")) out.emplace_back("avx512", ball_scan_avx512);
 #endif
   return out;
+}
+
+BallScan ball_scan(bool allow_simd) {
+  return allow_simd ? ball_scans().back().second : ball_scan_scalar;
 }
 
 }  // namespace geograsp::detail

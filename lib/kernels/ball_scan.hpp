@@ -36,10 +36,9 @@ using BallScan = ScanSplit (*)(const ScanPoints& p, const ScanRun* runs, std::si
 
 ScanSplit ball_scan_scalar(const ScanPoints& p, const ScanRun* runs, std::size_t n_runs, const ScanQuery& q,
                            double inner2, double outer2, double* inner, double* ring);
-/// The fastest version this processor runs (AVX-512, else AVX2, else scalar);
-/// the scalar one when `allow_simd` is false.
-BallScan ball_scan(bool allow_simd = true);
-/// Every version this processor runs, named, the scalar one first (for tests).
+/// Every version this processor runs, named, slowest first: scalar, then AVX2 and AVX-512 where it has them.
 std::vector<std::pair<const char*, BallScan>> ball_scans();
+/// The fastest version this processor runs (ball_scans()'s last); the scalar one when `allow_simd` is false.
+BallScan ball_scan(bool allow_simd = true);
 
 }  // namespace geograsp::detail
