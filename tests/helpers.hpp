@@ -5,8 +5,10 @@
 #include <stdlib.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
+#include <stdexcept>
 #include <string>
 
 #include "geograsp/config.hpp"
@@ -68,9 +70,13 @@ struct TempDir {
   std::string path;
   TempDir() {
     char tmpl[] = "/tmp/geograsp-test-XXXXXX";
-    path = mkdtemp(tmpl);
+    if (!mkdtemp(tmpl)) throw std::runtime_error("cannot make a folder under /tmp");
+    path = tmpl;
   }
-  ~TempDir() { std::system(("rm -rf " + path).c_str()); }
+  ~TempDir() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path, ignored);  // a symbolic link in it is removed, not followed
+  }
   TempDir(const TempDir&) = delete;
   TempDir& operator=(const TempDir&) = delete;
   std::string file(const std::string& name) const { return path + "/" + name; }

@@ -277,14 +277,21 @@ void lzf(const std::uint8_t* data, std::size_t size) {
   require(!ok || ours == theirs, "the decoders give different bytes");
 }
 
-// A folder of this process for the files the readers below need (they read paths, not bytes).
+// A folder of this process for the files the readers below need (they read paths, not bytes),
+// removed with its files when the process ends (each test process of the corpus replay makes one).
 const std::string& scratch() {
-  static const std::string dir = [] {
-    std::string t = (std::filesystem::temp_directory_path() / "geograsp-fuzz-XXXXXX").string();
-    if (!::mkdtemp(t.data())) throw std::runtime_error("fuzz: cannot make a scratch folder");
-    return t;
-  }();
-  return dir;
+  struct Folder {
+    std::string path = (std::filesystem::temp_directory_path() / "geograsp-fuzz-XXXXXX").string();
+    Folder() {
+      if (!::mkdtemp(path.data())) throw std::runtime_error("fuzz: cannot make a scratch folder");
+    }
+    ~Folder() {
+      std::error_code ignored;
+      std::filesystem::remove_all(path, ignored);
+    }
+  };
+  static const Folder folder;
+  return folder.path;
 }
 
 void put(const std::string& path, const std::uint8_t* data, std::size_t size) {
