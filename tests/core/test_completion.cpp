@@ -55,3 +55,36 @@ TEST_CASE("supported centre: no height above the table keeps the fallback", "[co
   CHECK(supported_centre(flat, kTable, 0.005, fallback) == fallback);
   CHECK(supported_centre({}, kTable, 0.005, fallback) == fallback);
 }
+
+TEST_CASE("mirror completion: however well clutter hides a copy farther back, the plane stays within the seen object",
+          "[completion]") {
+  // Camera frame (y down, the table y = 0): a box's front face at z = 0.50 m and its top, 4 cm deep,
+  // 6 cm above the table. A nearer surface covers every direction, so that no mirrored point is
+  // ever contradicted: the farthest offset wins the tie, and before the bound along the plane's
+  // normal it was 6 mm behind the top's far edge (the copy floated apart from the seen points).
+  std::vector<Vec3> pts;
+  for (float x = -0.04f; x <= 0.04f + 1e-6f; x += 0.002f) {
+    for (float y = -0.06f; y <= 1e-6f; y += 0.002f) pts.emplace_back(x, y, 0.50f);
+    for (float z = 0.50f; z <= 0.54f + 1e-6f; z += 0.002f) pts.emplace_back(x, -0.06f, z);
+  }
+  std::vector<Vec3> seen = pts;
+  for (float x = -0.3f; x <= 0.3f; x += 0.002f)
+    for (float y = -0.3f; y <= 0.3f; y += 0.002f) seen.emplace_back(x, y, 0.2f);
+  const ViewDepth view(seen, 0.02f);  // cells of 4 mm at the curtain: none empty
+  Vec3 c = Vec3::Zero();
+  for (const Vec3& p : pts) c += p;
+  c /= float(pts.size());
+  const Vec3 up(0, -1, 0);
+  const Completion done = complete_by_symmetry(pts, c, up, view, SymmetrySettings{});
+  INFO("violations " << done.violations << " offset " << done.offset_m);
+  REQUIRE(done.mirrored);
+  CHECK(done.violations == 0.0);
+  const Vec3& n = done.plane.normal;
+  float far = -1e9f;
+  for (const Vec3& p : pts) far = std::max(far, n.dot(p));
+  const float plane_at = -done.plane.offset;  // n . p on the plane
+  CHECK(plane_at <= far + 1e-5f);
+  // The farthest the bound allows (2 mm steps): the copy meets the seen top at its far edge.
+  CHECK(plane_at >= far - 0.002f - 1e-5f);
+  CHECK(std::abs(n.dot(up)) < 1e-5f);
+}

@@ -167,12 +167,13 @@ TEST_CASE("osd scenes, completed (the default): a grasp across each object, or t
     for (const ObjectResult& o : r.result.objects) {
       INFO("object " << o.id << " " << to_string(o.status) << " " << o.message);
       // Flat things lying on the table (osd_learn40's, 4-11 mm tall, their edges' strays up to 2 cm)
-      // leave nothing to grasp above the fingertips' clearance.
+      // leave nothing to grasp above the fingertips' clearance: no line fits, and no pair passes the
+      // completed method's filters (no_valid_pair; its grasp is the paper's initial points).
       float height_m = 0;
       for (std::uint32_t i : o.indices)
         height_m = std::max(height_m, r.result.table.plane.signed_distance(r.result.points_camera[i]));
       INFO("height " << height_m);
-      if (o.status == ObjectStatus::empty_cutting_cloud && height_m < 0.025f) {
+      if (o.status != ObjectStatus::ok && o.status != ObjectStatus::too_wide && height_m < 0.025f) {
         ++flat;
         continue;
       }
@@ -251,6 +252,25 @@ TEST_CASE("z-up robot-frame scene with a camera pose", "[real]") {
   const Eigen::Vector3d up = r.result.frame.T_camera_cloud.linear().transpose() * r.result.table_normal.cast<double>();
   CHECK(up.z() > 0.99);
   CHECK(r.result.objects.size() >= 6);
+}
+
+TEST_CASE("completed: the cutting plane meets every object (its mirror plane stays within what is seen of it)",
+          "[real]") {
+  // A mirror plane behind the seen points along its normal put the copy apart from them, and the
+  // completed centre in the gap between: 3 of haf_table1_zup's 13 objects and one of clear_7's had
+  // no point near the cutting plane (and 20 of OSD learn's 160).
+  const std::vector<test::Run> runs = {
+      test::run_file(test::sample("haf_table1_zup.pcd"), {}, "config/haf-zup.json"),
+      test::run_file(test::source_path("data/samples/scenes/clear_7.pcd"))};
+  for (const test::Run& r : runs) {
+    INFO(r.loaded.path);
+    CHECK(r.result.objects.size() >= 7);
+    for (const ObjectResult& o : r.result.objects) {
+      INFO("object " << o.id << " " << to_string(o.status) << " " << o.message);
+      CHECK(o.cutting_points > 0);
+      CHECK(o.status == ObjectStatus::ok);
+    }
+  }
 }
 
 TEST_CASE("VIEWPOINT: a viewer convention is ignored, a real pose is honoured", "[real]") {
