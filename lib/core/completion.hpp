@@ -58,7 +58,9 @@ struct Completion {
 /// Mirrors `points` (camera frame) about the most plausible vertical plane:
 /// among the hypotheses whose mirrored points contradict `view` at most
 /// max_violations of the time, the least contradicted. `centroid` is the
-/// points' own (ObjectAxis::centroid): the planes are offset from it.
+/// points' own (ObjectAxis::centroid): the planes are offset from it, away
+/// from the camera, up to max_offset_m and no further than the farthest of
+/// `points` along the plane's normal (the copy meets what was seen).
 Completion complete_by_symmetry(const std::vector<Vec3>& points, const Vec3& centroid, const Vec3& table_normal,
                                 const ViewDepth& view, const SymmetrySettings& settings);
 

@@ -258,7 +258,7 @@ TEST_CASE("completed: the cutting plane meets every object (its mirror plane sta
           "[real]") {
   // A mirror plane behind the seen points along its normal put the copy apart from them, and the
   // completed centre in the gap between: 3 of haf_table1_zup's 13 objects and one of clear_7's had
-  // no point near the cutting plane (and 20 of OSD learn's 160).
+  // no point near the cutting plane (and 20 of the 140 objects found in OSD's learn split).
   const std::vector<test::Run> runs = {
       test::run_file(test::sample("haf_table1_zup.pcd"), {}, "config/haf-zup.json"),
       test::run_file(test::source_path("data/samples/scenes/clear_7.pcd"))};
