@@ -8,19 +8,22 @@
 namespace geograsp {
 
 Moments moments(const std::vector<Vec3>& points, const std::vector<std::uint32_t>* indices) {
+  return moments(points, indices ? indices->data() : nullptr, indices ? indices->size() : points.size());
+}
+
+Moments moments(const std::vector<Vec3>& points, const std::uint32_t* indices, std::size_t n) {
   Moments m;
-  const std::size_t n = indices ? indices->size() : points.size();
   if (n == 0) return m;
   // Two passes: the mean first, then the centred second moments (stable for
   // clouds far from the origin).
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < n; ++i) sum += points[indices ? (*indices)[i] : i].cast<double>();
+  for (std::size_t i = 0; i < n; ++i) sum += points[indices ? indices[i] : i].cast<double>();
   m.mean = sum / double(n);
   // The six distinct entries only (the same products in the same order as the full outer product, so
   // the same sums), mirrored.
   double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3d d = points[indices ? (*indices)[i] : i].cast<double>() - m.mean;
+    const Eigen::Vector3d d = points[indices ? indices[i] : i].cast<double>() - m.mean;
     xx += d.x() * d.x(), xy += d.x() * d.y(), xz += d.x() * d.z();
     yy += d.y() * d.y(), yz += d.y() * d.z(), zz += d.z() * d.z();
   }

@@ -19,6 +19,8 @@ struct Moments {
 
 /// Moments of points[indices[...]] (all points when indices is null).
 Moments moments(const std::vector<Vec3>& points, const std::vector<std::uint32_t>* indices = nullptr);
+/// The same for points[indices[0 .. count)].
+Moments moments(const std::vector<Vec3>& points, const std::uint32_t* indices, std::size_t count);
 
 /// Eigen-decomposition of a covariance: eigenvalues ascending, eigenvectors as columns.
 struct Eigen3 {

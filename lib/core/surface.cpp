@@ -1,6 +1,7 @@
 #include "core/surface.hpp"
 
 #include <algorithm>
+#include <memory>
 
 #include "core/geometry.hpp"
 #include "kernels/runs.hpp"
@@ -36,18 +37,19 @@ SurfacePoint SurfacePool::estimate(const Vec3& q, float radius_m, const Vec3& vi
   SurfacePoint s;
   const float r2 = radius_m * radius_m;
   // The neighbours in pool order: a run at a time, the test vectorized (within), then the kept ones.
-  std::vector<std::uint32_t> near(pool_.size());
+  // Not zeroed first: only the kept entries are written (a pool is often the whole object, tens of
+  // thousands of points, and the neighbours a few hundred).
+  const std::unique_ptr<std::uint32_t[]> near(new std::uint32_t[pool_.size()]);
   std::size_t count = 0;
   std::uint32_t in[detail::kRun];
   for (std::size_t b = 0; b < pool_.size(); b += detail::kRun) {
     const std::size_t run = std::min(detail::kRun, pool_.size() - b);
     within(x_.data() + b, y_.data() + b, z_.data() + b, run, q.x(), q.y(), q.z(), r2, in);
-    count += detail::kept_items(in, run, pool_.data() + b, near.data() + count);
+    count += detail::kept_items(in, run, pool_.data() + b, near.get() + count);
   }
-  near.resize(count);
   s.neighbours = std::uint32_t(count);
   if (count < 3) return s;
-  const Moments m = moments(points_, &near);
+  const Moments m = moments(points_, near.get(), count);
   const Eigen3 e = eigen_decompose(m.covariance);
   const double total = e.values.sum();
   if (!(e.values(1) > 0.0) || !(total > 0.0)) return s;  // collinear or repeated points: no plane
