@@ -4,10 +4,6 @@
 #include <cmath>
 #include <limits>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
 #include "kernels/runs.hpp"
 #include "kernels/simd.hpp"
 
@@ -150,29 +146,6 @@ double contradiction(const Sample& sample, const std::vector<float>& along, cons
   return double(bad) / size;
 }
 
-// The largest ca * ahead[i] + sa * across[i] (ahead not empty). Each term is rounded alike in a
-// vector lane and alone, and the largest of them is exact in any order: the same on every CPU.
-float farthest(const std::vector<float>& ahead, const std::vector<float>& across, float ca, float sa) {
-  const std::size_t n = ahead.size();
-  float best = ca * ahead[0] + sa * across[0];
-  std::size_t i = 0;
-#if defined(__SSE2__)
-  // Four vectors at a time: four chains of maxima, not one.
-  const __m128 c4 = _mm_set1_ps(ca), s4 = _mm_set1_ps(sa);
-  __m128 m[4] = {_mm_set1_ps(best), _mm_set1_ps(best), _mm_set1_ps(best), _mm_set1_ps(best)};
-  for (; i + 16 <= n; i += 16)
-    for (int l = 0; l < 4; ++l) {
-      const __m128 a = _mm_loadu_ps(ahead.data() + i + 4 * l), b = _mm_loadu_ps(across.data() + i + 4 * l);
-      m[l] = _mm_max_ps(m[l], _mm_add_ps(_mm_mul_ps(c4, a), _mm_mul_ps(s4, b)));
-    }
-  float lanes[4];
-  _mm_storeu_ps(lanes, _mm_max_ps(_mm_max_ps(m[0], m[1]), _mm_max_ps(m[2], m[3])));
-  best = std::max({lanes[0], lanes[1], lanes[2], lanes[3]});
-#endif
-  for (; i < n; ++i) best = std::max(best, ca * ahead[i] + sa * across[i]);
-  return best;
-}
-
 }  // namespace
 
 Completion complete_by_symmetry(const std::vector<Vec3>& pts, const Vec3& c, const Vec3& table_normal,
@@ -197,6 +170,7 @@ Completion complete_by_symmetry(const std::vector<Vec3>& pts, const Vec3& c, con
   // Each point along the view and across it: how far it reaches along any plane's normal below.
   std::vector<float> ahead(pts.size()), across(pts.size());
   for (std::size_t i = 0; i < pts.size(); ++i) ahead[i] = pts[i].dot(h0), across[i] = pts[i].dot(side);
+  const float c_ahead = c.dot(h0), c_across = c.dot(side);
   // Too near the camera, the mirrored top and back stick out in front of the
   // object; too far, the mirrored front floats where the camera saw the table.
   // The plausible plane lies between: the least contradicted (angle, offset), on
@@ -212,8 +186,8 @@ Completion complete_by_symmetry(const std::vector<Vec3>& pts, const Vec3& c, con
     // clutter behind hides a copy farther back: the copy meets the seen points, and the object is
     // at most twice as deep as what its top or side shows. (A plane beyond them leaves a gap
     // through the object's middle, where the cutting plane then meets nothing.)
-    const double max_offset =
-        std::min(s.max_offset_m, double(farthest(ahead, across, ca, sa) - (ca * c.dot(h0) + sa * c.dot(side))));
+    const float reach = detail::largest_combination(ahead.data(), across.data(), pts.size(), ca, sa);
+    const double max_offset = std::min(s.max_offset_m, double(reach - (ca * c_ahead + sa * c_across)));
     // n.dot(p), its terms added in Eigen's order (x + (y + z): a test holds Eigen to it).
     std::vector<float> along(sample.size());
     for (std::size_t i = 0; i < along.size(); ++i)

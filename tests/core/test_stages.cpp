@@ -23,6 +23,7 @@
 #include "core/table.hpp"
 #include "helpers.hpp"
 #include "kernels/kdtree.hpp"
+#include "kernels/simd.hpp"
 #include "kernels/view_knn.hpp"
 
 using namespace geograsp;
@@ -653,5 +654,23 @@ TEST_CASE("one thread or two: the same result", "[stages]") {
     for (std::uint32_t i : o.indices) object.push_back(run.loaded.cloud.points[i]);
     const auto kept = remove_statistical_outliers(object, 50, 1.0, 1);
     for (int threads : {2, 3, 4}) CHECK(remove_statistical_outliers(object, 50, 1.0, threads) == kept);
+  }
+}
+
+TEST_CASE("largest_combination: the largest ca a[i] + sa b[i], the vectors and the tail alike", "[kernels]") {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  for (std::size_t n = 1; n <= 70; ++n) {
+    std::vector<float> a(n), b(n);
+    for (std::size_t i = 0; i < n; ++i) a[i] = u(rng), b[i] = u(rng);
+    for (std::size_t peak : {std::size_t(0), n / 2, n - 1}) {  // the largest first, inside, in the tail
+      a[peak] = 5.0f;
+      const float ca = 0.8f, sa = -0.6f;
+      float plain = ca * a[0] + sa * b[0];
+      for (std::size_t i = 0; i < n; ++i) plain = std::max(plain, ca * a[i] + sa * b[i]);
+      INFO("n " << n << ", the largest at " << peak);
+      CHECK(detail::largest_combination(a.data(), b.data(), n, ca, sa) == plain);
+      CHECK(plain >= ca * 5.0f - 0.6f);
+    }
   }
 }
