@@ -44,9 +44,13 @@ add_library(geograsp_core
   kernels/ball_scan.cpp
   robot/profiles.cpp
   robot/hand_pose.cpp
+  robot/hand_model.cpp
+  robot/clearance.cpp
   robot/arm.cpp
   pipeline/validate.cpp
   pipeline/settings_json.cpp
+  pipeline/hand_targets.cpp
+  pipeline/pick_order.cpp
   pipeline/pipeline.cpp
 )
 geograsp_part(geograsp_core)

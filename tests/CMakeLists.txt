@@ -15,9 +15,11 @@ add_executable(geograsp_tests
   core/test_footprints.cpp
   robot/test_arm.cpp
   robot/test_hand.cpp
+  robot/test_clearance.cpp
   pipeline/test_real.cpp
   pipeline/test_golden.cpp
   pipeline/test_cluster_methods.cpp
+  pipeline/test_clutter.cpp
   io/test_io.cpp
   io/test_config.cpp
   io/test_output_paths.cpp

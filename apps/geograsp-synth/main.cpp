@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <algorithm>
+#include <nlohmann/json.hpp>
 
 #include "geograsp/errors.hpp"
 #include "geograsp/io.hpp"
@@ -145,6 +147,93 @@ int scenes(const Options& o) {
   return 0;
 }
 
+// Cluttered tables (issue 34): 3-6 objects in random resting poses and yaws,
+// about 40% of them touching a neighbour with a 2-6 mm gap, seen as the
+// bundled scenes are (0.85 m away, 45 degrees above the table).
+Camera clutter_camera() {
+  return side_camera({0, 0.02, 0.04}, 0.85, 45 * kPi / 180);
+}
+
+int clutter(const Options& o) {
+  const std::vector<ObjectModel> cat = catalogue(o.meshes);
+  const Table table;
+  int touching = 0, objects_n = 0;
+  for (int i = 0; i < o.count; ++i) {
+    const std::vector<Placed> placed = clutter_scene(cat, o.seed * 1000003u + std::uint64_t(i));
+    Camera cam = clutter_camera();
+    const Sensor sensor = sensor_of(o, 5000 + std::uint64_t(i));
+    const Cloud full = render_scene(cam, placed, table, sensor);
+    const Cloud cloud = crop_to_objects(full, cam, 30, 25);
+    char name[32];
+    std::snprintf(name, sizeof name, "clutter_%03d", i);
+    write(o.out, name, cam, cloud, placed, table, sensor, o.meshes);
+    objects_n += int(placed.size());
+    for (std::size_t a = 0; a < placed.size(); ++a) {
+      bool near = false;
+      const std::vector<Vector3d> as = surface_samples(*placed[a].model);
+      for (std::size_t b = 0; b < placed.size() && !near; ++b)
+        near = b != a && object_gap(placed[a], as, placed[b], surface_samples(*placed[b].model)) < 0.0065;
+      touching += near;
+    }
+  }
+  std::printf("%d scenes in %s: %d objects, %d within 6.5 mm of a neighbour\n", o.count, o.out.c_str(), objects_n,
+              touching);
+  return 0;
+}
+
+// A scene again without some of its objects (the clearing trials): the truth
+// file's camera, sensor and objects, less those whose labels are given,
+// rendered and cropped as the clutter set is. The objects keep their order
+// (labels 2, 3, ... anew); the new truth file lists each one's former label.
+int rerender(const Options& o, const std::string& truth_path, const std::vector<std::uint32_t>& without) {
+  std::ifstream in(truth_path);
+  if (!in) throw geograsp::InputError(truth_path, "cannot open the truth file");
+  const nlohmann::json t = nlohmann::json::parse(in, nullptr, false);
+  if (t.is_discarded() || t.value("schema", "") != "geograsp-truth/1")
+    throw geograsp::InputError(truth_path, "not a geograsp-truth/1 document");
+  const std::vector<ObjectModel> cat = catalogue(o.meshes);
+  auto matrix = [](const nlohmann::json& rows) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 4; ++c) T.matrix()(r, c) = rows.at(r).at(c).get<double>();
+    return T;
+  };
+  try {
+    const nlohmann::json& c = t.at("camera");
+    Camera cam;
+    cam.width = c.at("width"), cam.height = c.at("height");
+    cam.fx = c.at("fx"), cam.fy = c.at("fy"), cam.cx = c.at("cx"), cam.cy = c.at("cy");
+    cam.min_range_m = 0.2, cam.max_range_m = 1.5;
+    cam.T_world_camera = matrix(c.at("T_world_camera"));
+    std::vector<Placed> placed;
+    std::vector<std::uint32_t> former;
+    for (const nlohmann::json& obj : t.at("objects")) {
+      const std::uint32_t label = obj.at("label");
+      if (std::count(without.begin(), without.end(), label)) continue;
+      placed.push_back({&find(cat, obj.at("name")), cam.T_world_camera * matrix(obj.at("T_camera_object")),
+                        obj.at("pose")});
+      former.push_back(obj.value("former_label", label));
+    }
+    Sensor sensor = sensor_of(o, 0);
+    sensor.seed = t.at("sensor").at("seed").get<std::uint64_t>() + 7919u * std::uint64_t(without.size());
+    const Table table;
+    const Cloud full = render_scene(cam, placed, table, sensor);
+    const Cloud cloud = crop_to_objects(full, cam, 30, 25);
+    const fs::path out(o.out);
+    write(out.parent_path().empty() ? "." : out.parent_path().string(), out.stem().string(), cam, cloud, placed, table,
+          sensor, o.meshes);
+    // The former labels, for whoever follows an object from scene to scene.
+    const std::string truth_out = (out.parent_path() / (out.stem().string() + ".truth.json")).string();
+    std::ifstream written(truth_out);
+    nlohmann::json doc = nlohmann::json::parse(written);
+    for (std::size_t k = 0; k < former.size(); ++k) doc["objects"][k]["former_label"] = former[k];
+    geograsp::write_output(truth_out, doc.dump(1) + "\n");
+  } catch (const nlohmann::json::exception& e) {
+    throw geograsp::InputError(truth_path, std::string("malformed truth: ") + e.what());
+  }
+  return 0;
+}
+
 // Isolated objects without the table (as recorded datasets store them):
 // OUT/<name>/<number>/cloud.pcd, for batch benchmarks.
 int dataset(const Options& o) {
@@ -234,9 +323,18 @@ int main(int argc, char** argv) {
   CLI::App* obj = app.add_subcommand("objects", "The 27 objects of the paper's Table 1 (+ meshes) in their poses");
   CLI::App* sc = app.add_subcommand("scenes", "Clear-the-table scenes and the 10-object scene");
   CLI::App* ds = app.add_subcommand("dataset", "Isolated objects without table, OUT/<name>/<n>/cloud.pcd");
+  CLI::App* cl = app.add_subcommand("clutter", "Cluttered tables: 3-6 objects, about 40% touching a neighbour");
+  CLI::App* rr = app.add_subcommand("rerender", "A rendered scene again without some of its objects (clearing trials)");
+  std::string truth_in;
+  std::vector<std::uint32_t> without;
+  rr->add_option("TRUTH", truth_in, "The scene's truth file")->required();
+  rr->add_option("OUT", o.out, "The new cloud (OUT.pcd; its truth file beside it)")->required();
+  rr->add_option("--without", without, "Labels of the objects to leave out")->delimiter(',');
+  rr->add_option("--meshes", o.meshes, "Folder of the YCB meshes (data/samples/meshes)");
   CLI::App* scl = app.add_subcommand("scaling", "geograsp-cli bench --scaling's clouds: 10 objects at 160-640 px, 1-20 at 640");
   scl->add_option("OUTDIR", o.out, "Output folder")->required();
-  add(obj), add(sc), add(ds);
+  add(obj), add(sc), add(ds), add(cl);
+  cl->add_option("--count", o.count, "Scenes to render")->check(CLI::Range(1, 100000));
   obj->add_option("--camera-seed", o.camera_seed,
                   "Not 0: each camera 0.6-1.0 m away and 25-50 degrees above the table, drawn from this seed "
                   "(a second set, to check that a method is not tuned to the bundled poses)");
@@ -249,6 +347,8 @@ int main(int argc, char** argv) {
     if (*sc) return scenes(o);
     if (*ds) return dataset(o);
     if (*scl) return scaling(o);
+    if (*cl) return clutter(o);
+    if (*rr) return rerender(o, truth_in, without);
   } catch (const geograsp::Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

@@ -77,11 +77,13 @@ double support_shift(const std::vector<Vec3>& pts, const std::vector<std::uint32
 
 }  // namespace
 
-CentreLine best_centre_line(const std::vector<Vec3>& pts, const std::vector<std::uint32_t>& cut, const Vec3& c,
-                            const Vec3& axis, const Vec3& first_direction, const std::optional<Plane>& table,
-                            const CentreLineSettings& s) {
-  CentreLine best;
-  if (cut.size() < 3 || s.directions < 1) return best;
+std::vector<CentreLine> centre_lines(const std::vector<Vec3>& pts, const std::vector<std::uint32_t>& cut,
+                                     const Vec3& c, const Vec3& axis, const Vec3& first_direction,
+                                     const std::optional<Plane>& table, const CentreLineSettings& s,
+                                     double* narrowest_m) {
+  std::vector<CentreLine> lines;
+  if (narrowest_m) *narrowest_m = 0;
+  if (cut.size() < 3 || s.directions < 1) return lines;
   // Coordinates in the cutting plane, the first axis the paper's direction.
   const Vec3 v = axis.normalized();
   Vec3 e1 = first_direction - first_direction.dot(v) * v;
@@ -99,7 +101,7 @@ CentreLine best_centre_line(const std::vector<Vec3>& pts, const std::vector<std:
     }
   }
   std::vector<P2> hull = convex_hull(std::move(section));
-  if (hull.size() < 3) return best;
+  if (hull.size() < 3) return lines;
   // A centre outside the cross-section (the front of an object the mirror did
   // not complete, seen in a slice below its top): the lines go through the
   // cross-section's own centroid instead.
@@ -109,14 +111,14 @@ CentreLine best_centre_line(const std::vector<Vec3>& pts, const std::vector<std:
     inside = inside && cross(hull[i], hull[(i + 1) % hull.size()], P2::Zero()) > 0;
   if (!inside) {
     const PolygonMoments section_moments = polygon_moments(hull);
-    if (!(section_moments.area > 0.5e-12)) return best;
+    if (!(section_moments.area > 0.5e-12)) return lines;
     const P2 shift = section_moments.centroid.cast<float>();
     for (P2& h : hull) h -= shift;
     centre = c + shift.x() * e1 + shift.y() * e2;
   }
   const float window = float(s.normal_window_m);
   const double tip = s.tip_radius_m, reach = 0.5 * s.max_width_m + s.tip_radius_m;
-  double best_cost = std::numeric_limits<double>::infinity(), narrowest = 0;
+  double narrowest = 0;
   for (std::int64_t k = 0; k < s.directions; ++k) {
     const double a = M_PI * double(k) / double(s.directions);
     const P2 d2(float(std::cos(a)), float(std::sin(a)));
@@ -133,18 +135,21 @@ CentreLine best_centre_line(const std::vector<Vec3>& pts, const std::vector<std:
     if (table && double(table->signed_distance(0.5f * (p1 + p2))) - reach * tilt < tip) continue;
     const double worst =
         std::acos(std::clamp(double(std::min(hi.normal.dot(d2), lo.normal.dot(-d2))), -1.0, 1.0));
-    const double cost = worst + s.width_weight_rad_per_m * width;
-    if (!(cost < best_cost)) continue;
-    best_cost = cost;
-    best.found = true;
-    best.direction = d;
-    best.contacts = {p1, p2};
-    best.normals = {lo.normal.x() * e1 + lo.normal.y() * e2, hi.normal.x() * e1 + hi.normal.y() * e2};
-    best.worst_angle_rad = worst;
-    best.cost = cost;
+    CentreLine line;
+    line.found = true;
+    line.direction = d;
+    line.contacts = {p1, p2};
+    line.normals = {lo.normal.x() * e1 + lo.normal.y() * e2, hi.normal.x() * e1 + hi.normal.y() * e2};
+    line.worst_angle_rad = worst;
+    line.cost = worst + s.width_weight_rad_per_m * width;
+    lines.push_back(line);
   }
-  best.narrowest_m = narrowest;
-  if (best.found && s.support_radius_m > 0) {
+  if (narrowest_m) *narrowest_m = narrowest;
+  // Lowest cost first; of equal costs the earlier direction (the paper's first).
+  std::stable_sort(lines.begin(), lines.end(), [](const CentreLine& a, const CentreLine& b) { return a.cost < b.cost; });
+  if (lines.size() > std::size_t(std::max<std::int64_t>(1, s.keep))) lines.resize(std::size_t(std::max<std::int64_t>(1, s.keep)));
+  for (CentreLine& best : lines) {
+    if (s.support_radius_m <= 0) break;
     // The fingertips close where the surface they touch is: the line moves along the axis to the mean
     // height of the cutting cloud's points that carry its contacts (in the plane, within support_radius_m
     // of a contact; a contact carried only by dropped points counts 0). A step inside the slab (a neck
@@ -159,13 +164,23 @@ CentreLine best_centre_line(const std::vector<Vec3>& pts, const std::vector<std:
       best.support_shift_m = shift;
     }
   }
+  return lines;
+}
+
+CentreLine best_centre_line(const std::vector<Vec3>& pts, const std::vector<std::uint32_t>& cut, const Vec3& c,
+                            const Vec3& axis, const Vec3& first_direction, const std::optional<Plane>& table,
+                            const CentreLineSettings& s) {
+  double narrowest = 0;
+  std::vector<CentreLine> lines = centre_lines(pts, cut, c, axis, first_direction, table, s, &narrowest);
+  CentreLine best = lines.empty() ? CentreLine{} : lines.front();
+  best.narrowest_m = narrowest;
   return best;
 }
 
-CentreLine best_line_near(const std::vector<Vec3>& pts, const Vec3& centre, const Vec3& axis,
-                          const Vec3& first_direction, const std::optional<Plane>& table, float cutting_distance_m,
-                          const CentreLineSettings& s) {
-  CentreLine best;
+std::vector<CentreLine> lines_near(const std::vector<Vec3>& pts, const Vec3& centre, const Vec3& axis,
+                                   const Vec3& first_direction, const std::optional<Plane>& table,
+                                   float cutting_distance_m, const CentreLineSettings& s, double* narrowest_m) {
+  std::vector<CentreLine> lines;
   const Vec3 v = axis.normalized();
   double narrowest = 0;
   for (std::int64_t k = 0; k < std::max<std::int64_t>(1, s.planes); ++k) {
@@ -173,13 +188,28 @@ CentreLine best_line_near(const std::vector<Vec3>& pts, const Vec3& centre, cons
     const double offset = (k % 2 == 1 ? 1.0 : -1.0) * double((k + 1) / 2) * s.plane_step_m;
     const Vec3 c = centre + float(offset) * v;
     const std::vector<std::uint32_t> cut = cutting_cloud(pts, cutting_plane(c, v), cutting_distance_m);
-    CentreLine line = best_centre_line(pts, cut, c, v, first_direction, table, s);
-    if (line.narrowest_m > 0 && (narrowest == 0 || line.narrowest_m < narrowest)) narrowest = line.narrowest_m;
-    if (!line.found) continue;
-    line.cost += s.offset_weight_rad_per_m * std::abs(offset);
-    line.offset_m = offset;
-    if (!best.found || line.cost < best.cost) best = line;
+    double plane_narrowest = 0;
+    for (CentreLine& line : centre_lines(pts, cut, c, v, first_direction, table, s, &plane_narrowest)) {
+      line.cost += s.offset_weight_rad_per_m * std::abs(offset);
+      line.offset_m = offset;
+      lines.push_back(line);
+    }
+    if (plane_narrowest > 0 && (narrowest == 0 || plane_narrowest < narrowest)) narrowest = plane_narrowest;
   }
+  std::stable_sort(lines.begin(), lines.end(), [](const CentreLine& a, const CentreLine& b) { return a.cost < b.cost; });
+  if (lines.size() > std::size_t(std::max<std::int64_t>(1, s.keep))) lines.resize(std::size_t(std::max<std::int64_t>(1, s.keep)));
+  for (CentreLine& line : lines) line.narrowest_m = narrowest;
+  if (narrowest_m) *narrowest_m = narrowest;
+  return lines;
+}
+
+CentreLine best_line_near(const std::vector<Vec3>& pts, const Vec3& centre, const Vec3& axis,
+                          const Vec3& first_direction, const std::optional<Plane>& table, float cutting_distance_m,
+                          const CentreLineSettings& s) {
+  double narrowest = 0;
+  const std::vector<CentreLine> lines =
+      lines_near(pts, centre, axis, first_direction, table, cutting_distance_m, s, &narrowest);
+  CentreLine best = lines.empty() ? CentreLine{} : lines.front();
   best.narrowest_m = narrowest;
   return best;
 }

@@ -39,6 +39,7 @@ struct CentreLineSettings {
   double plane_step_m = 0.01;           ///< best_line_near: between two cutting planes
   double offset_weight_rad_per_m = 5.0; ///< best_line_near: cost added per metre of a plane's offset from the centre
   double support_radius_m = 0.005;      ///< the kept line moves along the axis to its contacts' points this near (0: stays)
+  std::int64_t keep = 1;                ///< centre_lines, lines_near: the lowest-cost lines returned, at most
 };
 
 struct CentreLine {
@@ -57,6 +58,13 @@ struct CentreLine {
 /// `axis`); `cut` is the cutting cloud. The search starts at `first_direction`
 /// (the paper's rule), which wins ties. Without a table, the cross-section is
 /// the cutting cloud alone and nothing limits the tilt.
+/// The `keep` lowest-cost lines best_centre_line considers that pass its tests,
+/// lowest first (ties: the earlier direction), each moved to its support; the
+/// narrowest line not too steep into `narrowest_m`.
+std::vector<CentreLine> centre_lines(const std::vector<Vec3>& points, const std::vector<std::uint32_t>& cut,
+                                     const Vec3& centre, const Vec3& axis, const Vec3& first_direction,
+                                     const std::optional<Plane>& table, const CentreLineSettings& settings,
+                                     double* narrowest_m = nullptr);
 CentreLine best_centre_line(const std::vector<Vec3>& points, const std::vector<std::uint32_t>& cut,
                             const Vec3& centre, const Vec3& axis, const Vec3& first_direction,
                             const std::optional<Plane>& table, const CentreLineSettings& settings);
@@ -66,6 +74,12 @@ CentreLine best_centre_line(const std::vector<Vec3>& points, const std::vector<s
 /// cutting cloud, the points within cutting_distance_m): the lowest cost, a
 /// plane's offset costing offset_weight_rad_per_m per metre. Near a slope
 /// (the shoulder of a bottle) or a feature, a neighbouring plane can hold.
+/// The `keep` lowest-cost lines of every plane best_line_near considers,
+/// lowest first (ties: the centre's plane, then the earlier direction).
+std::vector<CentreLine> lines_near(const std::vector<Vec3>& points, const Vec3& centre, const Vec3& axis,
+                                   const Vec3& first_direction, const std::optional<Plane>& table,
+                                   float cutting_distance_m, const CentreLineSettings& settings,
+                                   double* narrowest_m = nullptr);
 CentreLine best_line_near(const std::vector<Vec3>& points, const Vec3& centre, const Vec3& axis,
                           const Vec3& first_direction, const std::optional<Plane>& table, float cutting_distance_m,
                           const CentreLineSettings& settings);

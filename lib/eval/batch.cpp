@@ -275,6 +275,13 @@ void SummaryBuilder::add(const json& record) {
         ++ts.objects;
         ts.recalled += t.value("recalled", false);
         ts.succeeded += t.value("success", false);
+        ts.held += t.value("success_without_collisions", false);
+        ts.given += t.value("grasp_given", false);
+        const json c = t.value("collision", json());
+        if (c.is_object() && t.value("success_without_collisions", false)) {
+          ++ts.collided_part[c.value("part", std::string("?"))];
+          ++ts.collided_with[c.value("with", std::string("?"))];
+        }
         const json h = t.value("holds_at_mu", json());
         for (std::size_t k = 0; k < kMuGrid.size(); ++k)
           ts.holds_at[k] += h.is_number() && h.get<double>() <= kMuGrid[k] + 1e-9;
@@ -293,6 +300,10 @@ json SummaryBuilder::summary() const {
       curve.push_back({{"mu", kMuGrid[k]}, {"success_rate", json_number(double(t.holds_at[k]) / double(t.objects))}});
     return json{{"objects", t.objects},
                 {"success_rate", json_number(double(t.succeeded) / double(t.objects))},
+                {"success_rate_without_collisions", json_number(double(t.held) / double(t.objects))},
+                {"grasps_given", t.given},
+                {"success_of_given", t.given ? json_number(double(t.succeeded) / double(t.given)) : json(nullptr)},
+                {"held_but_collided", {{"part", t.collided_part}, {"with", t.collided_with}}},
                 {"segmentation_recall", json_number(double(t.recalled) / double(t.objects))},
                 {"success_vs_mu", curve}};
   };

@@ -66,7 +66,8 @@ class SummaryBuilder {
   Stats overall_;
   std::map<std::string, Stats> by_name_;
   struct TruthStats {
-    std::size_t objects = 0, recalled = 0, succeeded = 0;
+    std::size_t objects = 0, recalled = 0, succeeded = 0, held = 0, given = 0;
+    std::map<std::string, std::size_t> collided_part, collided_with;  // best grasps that would hold but collide
     std::array<std::size_t, 12> holds_at{};  // objects whose best grasp holds at each mu of kMuGrid
   };
   std::map<std::string, TruthStats> truth_;  // "(all)", by category and by group (basic, complex, ycb)

@@ -16,6 +16,7 @@
 
 #include "geograsp/errors.hpp"
 #include "geograsp/json.hpp"
+#include "robot/hand_model.hpp"
 #include "shapes/raycast.hpp"
 
 namespace geograsp {
@@ -263,6 +264,102 @@ Closing close_hand(const TrueObject& o, const TruePlane& table, const std::array
   return c;
 }
 
+namespace {
+
+// Whether a capsule comes within its radius of the object: points along its
+// segment at most 1 mm apart, those far from the object (by the distance at the
+// segment's middle, a bound since a distance changes no faster than the point
+// moves) skipped at once.
+bool capsule_meets(const TrueObject& o, const Capsule& c) {
+  const double half = 0.5 * (c.b - c.a).norm();
+  if (object_distance(o, 0.5 * (c.a + c.b), nullptr) > half + c.radius_m + 1e-3) return false;
+  const int steps = std::max(1, int(std::ceil(2 * half / 1e-3)));
+  for (int k = 0; k <= steps; ++k)
+    if (object_distance(o, c.a + (c.b - c.a) * (double(k) / steps), nullptr) < c.radius_m) return true;
+  return false;
+}
+
+// Whether the object's surface (or, for primitives, its inside) reaches into
+// the box: halved until the halves are 1 mm, each skipped when the distance at
+// its centre exceeds its half-diagonal.
+bool box_meets(const TrueObject& o, const Isometry3d& T_camera_box, const Vector3d& half) {
+  const double d = object_distance(o, T_camera_box.translation(), nullptr);
+  if (d > half.norm()) return false;
+  if (d < 0 || half.maxCoeff() <= 1e-3) return d < 0.5 * half.norm();
+  int axis = 0;
+  half.maxCoeff(&axis);
+  Vector3d h = half;
+  h[axis] *= 0.5;
+  for (double side : {-1.0, 1.0}) {
+    Vector3d shift = Vector3d::Zero();
+    shift[axis] = side * h[axis];
+    if (box_meets(o, T_camera_box * Eigen::Translation3d(shift), h)) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+SceneCollision scene_collision(const std::vector<TrueObject>& objects, std::size_t target, const TruePlane& table,
+                               const HandPose& pose, const HandSettings& hand, double table_clearance_m) {
+  auto object_hit = [&](const char* part, std::size_t k) {
+    SceneCollision c{true, part, k == target ? "target" : "object", objects[k].label, objects[k].name};
+    return c;
+  };
+  auto table_hit = [&](const char* part) { return SceneCollision{true, part, "table", 0, ""}; };
+  // The solid at the pre-shape, moved by `move`: palm, links, tips; the
+  // fingers against the target too.
+  auto solid_hit = [&](const HandSolid& h, const Isometry3d& move, const char* palm_part,
+                       const char* finger_part) -> SceneCollision {
+    const Isometry3d box = move * h.palm.T_camera_box;
+    for (int k = 0; k < 8; ++k) {
+      const Vector3d corner(k & 1 ? 1 : -1, k & 2 ? 1 : -1, k & 4 ? 1 : -1);
+      if (table.height(box * h.palm.half_m.cwiseProduct(corner)) < table_clearance_m) return table_hit(palm_part);
+    }
+    for (std::size_t k = 0; k < objects.size(); ++k)
+      if (box_meets(objects[k], box, h.palm.half_m)) return object_hit(palm_part, k);
+    for (const FingerSolid& f : h.fingers) {
+      std::vector<Capsule> parts = f.links;
+      parts.push_back({f.tip, f.tip, h.tip_radius_m});
+      for (const Capsule& local : parts) {
+        const Capsule c{move * local.a, move * local.b, local.radius_m};
+        if (std::min(table.height(c.a), table.height(c.b)) - c.radius_m < table_clearance_m)
+          return table_hit(finger_part);
+        for (std::size_t k = 0; k < objects.size(); ++k)
+          if (capsule_meets(objects[k], c)) return object_hit(finger_part, k);
+      }
+    }
+    return {};
+  };
+  const HandSolid at_grasp = hand_solid(pose.T_camera_palm, pose.opening_m, hand);
+  if (SceneCollision c = solid_hit(at_grasp, Isometry3d::Identity(), "palm", "finger"); c.hit) return c;
+  // The tips along their closing paths (the target excluded: they are meant to meet it).
+  constexpr int kPathSteps = 8;
+  std::vector<Vector3d> from;
+  for (const FingerSolid& f : at_grasp.fingers) from.push_back(f.tip);
+  for (int step = 1; step <= kPathSteps; ++step) {
+    const double w = pose.opening_m + (pose.closing_opening_m - pose.opening_m) * step / kPathSteps;
+    const HandSolid h = hand_solid(pose.T_camera_palm, w, hand);
+    for (std::size_t f = 0; f < h.fingers.size(); ++f) {
+      const Capsule swept{from[f], h.fingers[f].tip, h.tip_radius_m};
+      if (std::min(table.height(swept.a), table.height(swept.b)) - swept.radius_m < table_clearance_m)
+        return table_hit("tip path");
+      for (std::size_t k = 0; k < objects.size(); ++k)
+        if (k != target && capsule_meets(objects[k], swept)) return object_hit("tip path", k);
+      from[f] = h.fingers[f].tip;
+    }
+  }
+  // The approach, every 5 mm from the grasp back to the pre-grasp.
+  const Vector3d X = pose.T_camera_palm.linear().col(0);
+  const double distance = (pose.T_camera_palm.translation() - pose.T_camera_pregrasp.translation()).norm();
+  const int steps = std::max(1, int(std::ceil(distance / 0.005)));
+  for (int k = 1; k <= steps; ++k) {
+    const Isometry3d move(Eigen::Translation3d(-X * (distance * k / steps)));
+    if (SceneCollision c = solid_hit(at_grasp, move, "approach", "approach"); c.hit) return c;
+  }
+  return {};
+}
+
 std::string truth_path_for(const std::string& cloud_path) {
   fs::path p(cloud_path);
   return (p.parent_path() / (p.stem().string() + ".truth.json")).string();
@@ -313,6 +410,15 @@ json score_against_truth(const std::string& path, const Cloud& cloud, const Scen
     std::optional<Isometry3d> palm;
     if (g.hand) palm = g.hand->T_camera_palm;
     const Closing c = close_hand(t, truth.table, q, palm, hand, s.truth.com_max_distance_m, s.truth.table_clearance_m);
+    // The hand in the true scene: the other objects, the table, and its fingers outside the target.
+    SceneCollision hit;
+    if (g.hand) hit = scene_collision(truth.objects, std::size_t(k), truth.table, *g.hand, s.hand, s.truth.table_clearance_m);
+    json collision = nullptr;
+    if (hit.hit) {
+      collision = {{"part", hit.part}, {"with", hit.with}};
+      if (hit.with != "table") collision["label"] = hit.label, collision["name"] = hit.name;
+    }
+    const bool holds = c.holds(s.truth.mu);
     const double d1 = std::abs(object_distance(t, q[0], nullptr)), d2 = std::abs(object_distance(t, q[1], nullptr));
     j["grasp"] = {{"contact_distance_m", {json_number(d1), json_number(d2)}},
                   {"touched", {c.touched[0], c.touched[1]}},
@@ -329,34 +435,45 @@ json score_against_truth(const std::string& path, const Cloud& cloud, const Scen
                     {"fits", c.fits},
                     {"force_closure", c.force_closure(s.truth.mu)},
                     {"centre_of_mass", c.centred},
-                    {"clear_of_table", c.clear_of_table}}},
-                  {"success", c.holds(s.truth.mu)}};
+                    {"clear_of_table", c.clear_of_table},
+                    {"clear_of_scene", !hit.hit}}},
+                  {"collision", collision},
+                  {"success", holds && !hit.hit},
+                  {"success_without_collisions", holds}};
     // The smallest mu at which every criterion holds (none: some other criterion fails).
-    j["holds_at_mu"] = c.holds(kMuGrid.back()) ? json(*c.min_mu) : json(nullptr);
+    j["holds_at_mu"] = c.holds(kMuGrid.back()) && !hit.hit ? json(*c.min_mu) : json(nullptr);
     per_object.push_back(j);
   }
   // A true object's verdict is that of its best-overlapping segment's grasp.
   json objects = json::array();
-  std::size_t recalled = 0, succeeded = 0;
+  std::size_t recalled = 0, succeeded = 0, held = 0, given_count = 0;
   for (std::size_t k = 0; k < truth.objects.size(); ++k) {
     const TrueObject& t = truth.objects[k];
-    bool ok = false;
-    json holds_at = nullptr;
+    bool ok = false, holds = false, given = false;
+    json holds_at = nullptr, collision = nullptr;
     for (const json& p : per_object)
       if (p["object"] == best_found[k] && p.contains("grasp") && p["grasp"].is_object()) {
+        given = true;
         ok = p["grasp"]["success"].get<bool>();
+        holds = p["grasp"]["success_without_collisions"].get<bool>();
+        collision = p["grasp"]["collision"];
         holds_at = p["holds_at_mu"];
       }
     const bool rec = best_iou[k] >= s.truth.min_iou;
     recalled += rec;
     succeeded += ok;
+    held += holds;
+    given_count += given;
     objects.push_back({{"label", t.label},
                        {"name", t.name},
                        {"category", t.category},
                        {"matched_object", best_found[k] >= 0 ? json(best_found[k]) : json(nullptr)},
                        {"iou", json_number(best_iou[k])},
                        {"recalled", rec},
+                       {"grasp_given", given},
                        {"success", ok},
+                       {"success_without_collisions", holds},
+                       {"collision", collision},
                        {"holds_at_mu", holds_at}});
   }
   const double n = double(std::max<std::size_t>(1, truth.objects.size()));
@@ -364,7 +481,10 @@ json score_against_truth(const std::string& path, const Cloud& cloud, const Scen
           {"objects", objects},
           {"per_object", per_object},
           {"recall", json_number(double(recalled) / n)},
-          {"success_rate", json_number(double(succeeded) / n)}};
+          {"success_rate", json_number(double(succeeded) / n)},
+          {"success_rate_without_collisions", json_number(double(held) / n)},
+          {"grasps_given", given_count},
+          {"success_of_given", given_count ? json_number(double(succeeded) / double(given_count)) : json(nullptr)}};
 }
 
 }  // namespace geograsp

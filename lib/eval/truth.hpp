@@ -74,6 +74,24 @@ Closing close_hand(const TrueObject& object, const TruePlane& table, const std::
                    const std::optional<Eigen::Isometry3d>& T_camera_palm, const ClosingHand& hand,
                    double com_max_distance_m, double table_clearance_m = 0.0);
 
+/// What the hand met in the true scene (scene_collision): part is "palm",
+/// "finger", "tip path" or "approach"; with is "table", "target" (the grasped
+/// object: the palm and the fingers at the pre-shape must stay outside it) or "object".
+struct SceneCollision {
+  bool hit = false;
+  std::string part, with;
+  std::uint32_t label = 0;  ///< with = object: its truth label
+  std::string name;
+};
+
+/// The hand of `pose` (hand_model.hpp: palm box, finger capsules, tip spheres
+/// at the pre-shape) against the true shapes of every object but
+/// objects[target] and the table (height below table_clearance_m): at the
+/// grasp pose, each tip along its closing path, then at poses every 5 mm
+/// back to the pre-grasp; the palm, and the fingers at the pre-shape, also against the target.
+SceneCollision scene_collision(const std::vector<TrueObject>& objects, std::size_t target, const TruePlane& table,
+                               const HandPose& pose, const HandSettings& hand, double table_clearance_m);
+
 /// scene.pcd -> scene.truth.json (same folder).
 std::string truth_path_for(const std::string& cloud_path);
 

@@ -47,6 +47,7 @@ json hand_json(const HandPose& h, const HandSettings& s) {
   j["pregrasp"] = pose_json(h.T_camera_pregrasp);
   j["lift"] = pose_json(h.T_camera_lift);
   j["opening_m"] = num(h.opening_m);
+  j["closing_opening_m"] = num(h.closing_opening_m);
   json tips = json::object(), joints = json::object();
   for (const auto& [name, p] : h.fingertips) tips[name] = vec(p.cast<float>());
   for (const auto& [name, q] : h.joints_rad) joints[name] = arr(q);
@@ -118,7 +119,12 @@ json object_json(const ObjectResult& o, const Settings& s) {
             {"candidates", o.candidates},
             {"pairs_evaluated", o.pairs_evaluated},
             {"pairs_too_wide", o.pairs_too_wide},
-            {"grasps", grasps}};
+            {"grasps", grasps},
+            {"height_m", num(o.height_m)},
+            {"rests_on", o.rests_on},
+            {"blocked_by", o.blocked_by}};
+  if (s.grasp.clearance && s.hand.enabled)
+    j["clearance"] = {{"grasps_rejected", o.grasps_rejected}, {"table_in_way", o.blocked_by_table}};
   if (o.completion)
     j["completion"] = {{"mirrored", o.completion->mirrored},
                        {"offset_m", num(o.completion->offset_m)},
@@ -153,6 +159,8 @@ json scene_json(const LoadedCloud& in, const SceneResult& r, const Settings& s) 
                 {"reason", r.table.reason}};
   json objects = json::array();
   for (const ObjectResult& o : r.objects) objects.push_back(object_json(o, s));
+  json not_picked = json::array();
+  for (const auto& [id, reason] : r.not_picked) not_picked.push_back({{"id", id}, {"reason", reason}});
   json doc = {{"schema", kSchema},
               {"generator", {{"name", "geograsp"}, {"version", kVersion}}},
               {"input",
@@ -171,6 +179,7 @@ json scene_json(const LoadedCloud& in, const SceneResult& r, const Settings& s) 
               {"table", table},
               {"objects", objects},
               {"pick_order", r.pick_order},
+              {"not_picked", not_picked},
               {"warnings", r.warnings}};
   if (s.hand.enabled) {
     doc["transforms"] = {{"T_base_camera", mat4(to_isometry(s.arm.T_base_camera))},

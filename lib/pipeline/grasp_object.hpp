@@ -16,6 +16,7 @@ struct SceneView {
   const ViewDepth* view = nullptr;
   std::optional<Plane> table;
   double tip_radius_m = 0.012;  ///< hand.tip_radius_m: the fingertips that must stay above the table
+  double min_height_m = 0;      ///< objects lower than this above the table are too_flat (min_object_height_m)
 };
 
 /// Stages 4-9 on one object's points (camera frame). threads > 1 shares the

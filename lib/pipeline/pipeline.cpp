@@ -22,9 +22,10 @@
 #include "geograsp/errors.hpp"
 #include "kernels/parallel.hpp"
 #include "pipeline/grasp_object.hpp"
+#include "pipeline/hand_targets.hpp"
+#include "pipeline/pick_order.hpp"
 #include "pipeline/settings_json.hpp"
-#include "robot/arm.hpp"
-#include "robot/hand_pose.hpp"
+#include "robot/hand_model.hpp"
 
 namespace geograsp {
 namespace {
@@ -90,6 +91,11 @@ std::vector<Candidate> area_candidates(const std::vector<Vec3>& pts, const Vec3&
   return out;
 }
 
+// Grasps kept per object for stage 10, which keeps the first top_k whose hand clears the scene.
+std::int64_t candidates(const GraspSettings& s) {
+  return s.clearance ? std::max(s.top_k, s.clearance_candidates) : s.top_k;
+}
+
 Grasp make_grasp(const Candidate& a, const Candidate& b, const PairScore& score, bool fallback) {
   Grasp g;
   g.contacts = {a.point, b.point};
@@ -143,6 +149,8 @@ const char* to_string(ObjectStatus s) {
     case ObjectStatus::too_few_points: return "too_few_points";
     case ObjectStatus::empty_cutting_cloud: return "empty_cutting_cloud";
     case ObjectStatus::degenerate: return "degenerate";
+    case ObjectStatus::blocked: return "blocked";
+    case ObjectStatus::too_flat: return "too_flat";
   }
   return "unknown";
 }
@@ -172,6 +180,14 @@ ObjectResult grasp_object(const std::vector<Vec3>& raw, const Vec3& table_normal
                                                     std::to_string(s.min_object_points));
   o.axis = object_axis(pts, table_normal);
   o.distance_to_camera_m = double(o.axis.centroid.norm());  // of the points as seen
+  if (scene.table) {
+    // Ours: a thing lower than the hand can close on without its tips meeting the table.
+    for (const Vec3& p : pts) o.height_m = std::max(o.height_m, double(scene.table->signed_distance(p)));
+    if (o.height_m < scene.min_height_m)
+      return finish(ObjectStatus::too_flat, "its top is " + fmt_m(o.height_m) + " above the table, lower than the " +
+                                                fmt_m(scene.min_height_m) + " the hand closes on without its " +
+                                                "fingertips meeting the table");
+  }
   // Ours (grasp.method = completed): the hidden side mirrored from the visible one.
   // Only above a table the view can rule planes out and "vertical" means anything.
   if (completed && scene.view && scene.table) {
@@ -179,6 +195,7 @@ ObjectResult grasp_object(const std::vector<Vec3>& raw, const Vec3& table_normal
                                   s.mirror_tolerance_m, s.mirror_max_violations};
     Completion c = complete_by_symmetry(pts, o.axis.centroid, table_normal, *scene.view, mirror);
     o.completion = {c.mirrored, c.offset_m, c.violations};
+    o.hidden_points.assign(c.points.begin() + std::ptrdiff_t(pts.size()), c.points.end());
     pts = std::move(c.points);
     if (c.mirrored) o.axis = object_axis(pts, table_normal);
     // The object stands on the table: its centre is half way up, across the
@@ -199,20 +216,25 @@ ObjectResult grasp_object(const std::vector<Vec3>& raw, const Vec3& table_normal
   if (completed && scene.table) {
     // 5-9, ours: the most antipodal line through the centre of the completed
     // cross-section (centre_line.hpp); its contacts are the grasp.
-    const CentreLine line = best_line_near(pts, o.axis.centroid, o.axis.axis, o.initial.direction, scene.table,
-                                           float(s.cutting_plane_distance_m), line_settings(s, scene));
-    if (line.found) {
+    // grasp.clearance: the next lines too, for the hand that must clear the scene (stage 10).
+    CentreLineSettings lines = line_settings(s, scene);
+    lines.keep = candidates(s);
+    double narrowest = 0;
+    const std::vector<CentreLine> found = lines_near(pts, o.axis.centroid, o.axis.axis, o.initial.direction,
+                                                     scene.table, float(s.cutting_plane_distance_m), lines, &narrowest);
+    if (!found.empty()) {
+      const CentreLine& line = found.front();
       o.has_initial = true;
       o.initial.direction = line.direction;
       o.initial_points = line.contacts;
       o.object_width_m = double((line.contacts[1] - line.contacts[0]).norm());
-      o.grasps.push_back(line_grasp(line, gamma, s));
+      for (const CentreLine& l : found) o.grasps.push_back(line_grasp(l, gamma, s));
       return finish(ObjectStatus::ok, "");
     }
     // No line fits the hand above the table: the paper's stages, with the completed method's filters.
-    if (line.narrowest_m > s.max_amplitude_m)
+    if (narrowest > s.max_amplitude_m)
       no_line = "every line through the centre is wider than " + fmt_m(s.max_amplitude_m) + " (narrowest " +
-                fmt_m(line.narrowest_m) + "); ";
+                fmt_m(narrowest) + "); ";
   }
   o.has_initial = true;
   const Vec3 p1 = pts[o.initial.first], p2 = pts[o.initial.second];
@@ -232,7 +254,7 @@ ObjectResult grasp_object(const std::vector<Vec3>& raw, const Vec3& table_normal
   // 9. Ranking with equation (1).
   RankingOptions options;
   options.w1 = s.w1, options.w2 = s.w2, options.max_amplitude_m = s.max_amplitude_m;
-  options.top_k = std::size_t(s.top_k);
+  options.top_k = std::size_t(std::max(s.top_k, candidates(s)));
   options.original_filters = s.original_filters || s.method == "original";
   if (completed && scene.table) {
     options.closure_max_angle_rad = std::atan(s.closure_mu);
@@ -385,9 +407,10 @@ SceneResult compute_grasps(const PointsView& cloud, const CameraFrame& frame, co
   if (s.grasp.method == "completed") {
     view = ViewDepth(pts, float(s.grasp.view_cell_rad));
     scene.view = &view;
-    if (out.table.found) scene.table = out.table.plane;
     scene.tip_radius_m = s.hand.tip_radius_m;
   }
+  if (out.table.found) scene.table = out.table.plane;  // the paper's methods too: too_flat
+  if (s.hand.enabled && s.grasp.clearance) scene.min_height_m = min_object_height_m(s.hand);
   out.objects.resize(clusters.size());
   // Threads to spare beyond one per object go into each object's outlier filter.
   const int threads = detail::thread_count(int(s.compute.threads));
@@ -406,46 +429,12 @@ SceneResult compute_grasps(const PointsView& cloud, const CameraFrame& frame, co
   }
   out.times.objects_ms = ms_since(t);
 
-  // 10. Hand pose (paper, "Estimation of hand pose") and arm targets for every grasp.
+  // 10. Hand pose (paper, "Estimation of hand pose") and arm targets; ours: the best grasps whose hand
+  // clears the scene. Then the paper's clear-the-table order, nearest first, and ours around it.
   t = Clock::now();
-  if (s.hand.enabled) {
-    const ArmModel arm = ArmModel::from(s.arm);
-    const Eigen::Isometry3d T_base_camera = to_isometry(s.arm.T_base_camera);
-    const Eigen::Isometry3d T_palm_flange = to_isometry(s.hand.T_flange_palm).inverse();
-    const IkOptions ik{s.arm.rest_rad, s.arm.psi_step_rad, s.arm.margin_weight};
-    std::vector<std::pair<ObjectResult*, Grasp*>> grasps;
-    for (ObjectResult& o : out.objects)
-      for (Grasp& g : o.grasps) grasps.emplace_back(&o, &g);
-    detail::parallel_for(grasps.size(), int(s.compute.threads), [&](std::size_t i) {
-      Grasp& g = *grasps[i].second;
-      const Vec3& axis = grasps[i].first->axis.axis;
-      HandPose pose = hand_pose(g.contacts, axis, out.table_normal, s.hand);
-      if (s.grasp.method == "completed" && out.table.found) {
-        // Ours: the thumb on the contact that keeps the palm higher above the table.
-        HandPose swapped = hand_pose({g.contacts[1], g.contacts[0]}, axis, out.table_normal, s.hand);
-        if (palm_height_m(swapped, out.table.plane, s.hand) > palm_height_m(pose, out.table.plane, s.hand) + 1e-6) {
-          std::swap(g.contacts[0], g.contacts[1]);
-          std::swap(g.normals[0], g.normals[1]);
-          std::swap(g.curvatures[0], g.curvatures[1]);
-          pose = std::move(swapped);
-        }
-      }
-      const HandPose& h = g.hand.emplace(std::move(pose));
-      if (!s.arm.enabled) return;
-      g.arm = plan_arm(arm,
-                       {T_base_camera * h.T_camera_pregrasp * T_palm_flange, T_base_camera * h.T_camera_palm * T_palm_flange,
-                        T_base_camera * h.T_camera_lift * T_palm_flange},
-                       ik);
-    });
-  }
+  detail::hand_and_arm_targets(out, s, above);
+  detail::pick_order(out, s);
   out.times.targets_ms = ms_since(t);
-
-  // The paper's clear-the-table order: nearest object first.
-  for (const ObjectResult& o : out.objects)
-    if (!o.grasps.empty()) out.pick_order.push_back(o.id);
-  std::stable_sort(out.pick_order.begin(), out.pick_order.end(), [&](int a, int b) {
-    return out.objects[std::size_t(a)].distance_to_camera_m < out.objects[std::size_t(b)].distance_to_camera_m;
-  });
   if (out.objects.empty() && !cropped.empty()) out.warnings.push_back("no object found above the table");
   out.times.total_ms = ms_since(t_total);
   return out;

@@ -1,5 +1,7 @@
 #include "robot/hand_pose.hpp"
 
+#include "robot/hand_model.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -21,12 +23,16 @@ constexpr CentreRow kAllegroCentre[] = {{0.041, 0.1054, 0.0363, 0.0009}, {0.075,
                                         {0.174, 0.0880, 0.0356, 0.0263}, {0.202, 0.0772, 0.0342, 0.0269}};
 
 // Pre-shape (same source): fixed joints, and the width-driven j1 (fingers) and j14 (thumb).
-double finger_j1(double w) {
+}  // namespace
+
+double allegro_finger_j1(double w) {
   return ((-40.5300629773 * w + 10.205855059) * w - 8.0039323331) * w + 1.3418754138;
 }
-double thumb_j14(double w) {
+double allegro_thumb_j14(double w) {
   return ((-17.7363395438 * w + 4.4662678438) * w - 3.5024945072) * w + 0.4839644326;
 }
+
+namespace {
 constexpr std::array<double, 4> kFingerLo = {-0.47, -0.196, -0.174, -0.227}, kFingerHi = {0.47, 1.61, 1.709, 1.618};
 constexpr std::array<double, 4> kThumbLo = {0.263, -0.105, -0.189, -0.162}, kThumbHi = {1.396, 1.163, 1.644, 1.719};
 
@@ -64,7 +70,7 @@ Vector3d allegro_grasp_centre(double w) {
 }
 
 HandPose hand_pose(const std::array<Vec3, 2>& contacts, const Vec3& axis, const Vec3& table_normal,
-                   const HandSettings& s) {
+                   const HandSettings& s, double max_opening_m, double roll_rad) {
   HandPose out;
   const Vector3d q1 = contacts[0].cast<double>(), q2 = contacts[1].cast<double>();
   const Vector3d m = 0.5 * (q1 + q2);
@@ -80,6 +86,8 @@ HandPose hand_pose(const std::array<Vec3, 2>& contacts, const Vec3& axis, const 
   const Vector3d d = m.norm() > 1e-9 ? Vector3d(m.normalized()) : Vector3d::UnitZ();
   const double side = X.dot(d - n);
   if (side < 0 || (std::abs(side) < 1e-9 && X.dot(d) < 0)) X = -X;
+  // Ours: the hand turned about the contact line (Z_H) by roll_rad; the contacts and closing stay.
+  if (roll_rad != 0) X = (std::cos(roll_rad) * X + std::sin(roll_rad) * Z.cross(X)).normalized();
   const Vector3d Y = Z.cross(X);
   Eigen::Matrix3d R;
   R.col(0) = X, R.col(1) = Y, R.col(2) = Z;
@@ -87,16 +95,34 @@ HandPose hand_pose(const std::array<Vec3, 2>& contacts, const Vec3& axis, const 
   // Back off so that closing the hand places the tips on the contacts.
   const double mirror = s.left ? -1.0 : 1.0;  // the left hand mirrors y
   Vector3d origin;
+  // The pre-shape opens hand.preshape_clearance_m beyond each contact, and the
+  // palm stands where that pre-shape's tips (hand_model.hpp) lie on the contact
+  // line, symmetric about the contacts: each starts as far outside its own.
+  // (Placed for the touch instead, the pre-shape's thumb starts up to 5 mm nearer
+  // its contact and the tips' closing paths dip towards the table: on the
+  // bundled objects 0.782 held and cleared the scene against 0.813.)
   if (s.kind == "allegro") {
-    out.opening_m = width + 2 * s.tip_radius_m;
-    Vector3d c = allegro_grasp_centre(out.opening_m);
+    out.closing_opening_m = width + 2 * s.tip_radius_m;
+    out.opening_m = preshape_opening_m(out.closing_opening_m, s, max_opening_m);
+    // The pre-shape's tips (forward kinematics): the thumb's and the index and
+    // middle fingers' midpoint, as the calibration measures them. Their line
+    // leans from Z_H towards -X_H (19 degrees at 0.142 m, and up to 2 degrees
+    // across Y_H), so the palm frame turns by that much.
+    const std::array<Vector3d, 4> tips = allegro_tips(out.opening_m);
+    const Vector3d fingers = 0.5 * (tips[1] + tips[2]);  // the calibration's pair, with four fingers too
+    Vector3d u = fingers - tips[0];
+    u.y() *= mirror;
+    R = R * Eigen::Quaterniond::FromTwoVectors(Vector3d::UnitZ(), u).conjugate().toRotationMatrix();
+    X = R.col(0);
+    Vector3d c = 0.5 * (tips[0] + fingers);  // the calibration's c(w), to 0.5 mm
     c.y() *= mirror;
     origin = m - R * c;
-    if (out.opening_m < kAllegroCentre[0].w || out.opening_m > std::end(kAllegroCentre)[-1].w)
-      out.notes.push_back("tip-centre width " + fmt(out.opening_m) +
+    if (out.closing_opening_m < kAllegroCentre[0].w || out.closing_opening_m > std::end(kAllegroCentre)[-1].w)
+      out.notes.push_back("tip-centre width " + fmt(out.closing_opening_m) +
                           " m is outside the calibrated pre-shape range 0.041-0.202 m; the back-off is clamped");
   } else {
-    out.opening_m = width;
+    out.closing_opening_m = width;
+    out.opening_m = preshape_opening_m(out.closing_opening_m, s, max_opening_m);
     origin = m - s.tool_offset_m * X;
   }
   out.T_camera_palm = pose(R, origin);
@@ -118,9 +144,9 @@ HandPose hand_pose(const std::array<Vec3, 2>& contacts, const Vec3& axis, const 
 
   // Pre-shape joints for the width; the spread j0 mirrors with the hand.
   const double w = out.opening_m, spread = 0.1446 * mirror;
-  const std::array<double, 4> index = {spread, finger_j1(w), 0.6641, 0.5840};
-  const std::array<double, 4> ring = {-spread, finger_j1(w), 0.6641, 0.5840};
-  const std::array<double, 4> thumb = {1.3959, 0.07, thumb_j14(w), 0.7372};
+  const std::array<double, 4> index = {spread, allegro_finger_j1(w), 0.6641, 0.5840};
+  const std::array<double, 4> ring = {-spread, allegro_finger_j1(w), 0.6641, 0.5840};
+  const std::array<double, 4> thumb = {1.3959, 0.07, allegro_thumb_j14(w), 0.7372};
   out.joints_rad = {{"thumb", thumb}, {"index", index}, {"middle", index}};
   if (s.fingers == 4) out.joints_rad.push_back({"ring", ring});
   for (const auto& [name, q] : out.joints_rad) {

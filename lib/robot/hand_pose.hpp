@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 #include <array>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -20,8 +21,12 @@ namespace geograsp {
 /// X_H's sign is chosen so that the palm approaches from the camera's side and
 /// from above: it maximises X_H . (d - n), d the unit ray from the camera to the
 /// grasp centre, n the table normal (towards the camera).
+/// The pre-shape opens hand.preshape_clearance_m beyond each contact, at most
+/// `max_opening_m` (parallel grippers: grasp.max_amplitude_m) or the Allegro's widest.
+/// Ours: `roll_rad` turns the hand about the contact line (Z_H) from that X_H,
+/// so that it approaches from another side (pi: from the far side).
 HandPose hand_pose(const std::array<Vec3, 2>& contacts, const Vec3& axis, const Vec3& table_normal,
-                   const HandSettings& hand);
+                   const HandSettings& hand, double max_opening_m = 1.0, double roll_rad = 0.0);
 
 /// Height above `table` of the palm box's lowest corner (hand.palm_box_*) at T_camera_palm.
 double palm_height_m(const HandPose& pose, const Plane& table, const HandSettings& hand);
@@ -29,5 +34,10 @@ double palm_height_m(const HandPose& pose, const Plane& table, const HandSetting
 /// Where the Allegro's grasp centre sits in the palm frame for a tip-centre
 /// width w (the calibration table in the README), right hand.
 Eigen::Vector3d allegro_grasp_centre(double tip_centre_width_m);
+
+/// The Allegro pre-shape's width-driven joints for a tip-centre width w (aurobot
+/// calibration): j1 of the index, middle and ring fingers, j14 of the thumb (rad).
+double allegro_finger_j1(double tip_centre_width_m);
+double allegro_thumb_j14(double tip_centre_width_m);
 
 }  // namespace geograsp

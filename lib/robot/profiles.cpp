@@ -24,6 +24,7 @@ json allegro(bool left) {
             {"tip_radius_m", 0.012},
             {"finger_spacing_m", 0.0435},
             {"tool_offset_m", 0.0},
+            {"link_radius_m", 0.011},
             {"T_flange_palm", kAllegroMount}}},
           {"grasp", {{"max_amplitude_m", 0.177}, {"fingertip_width_m", 0.030}}}};
 }
@@ -37,6 +38,7 @@ json gripper(const std::string& description, double opening_m, double pad_width_
             {"tip_radius_m", 0.0},
             {"finger_spacing_m", 0.0},
             {"tool_offset_m", tool_offset_m},
+            {"link_radius_m", 0.5 * pad_width_m},
             {"T_flange_palm", kGripperMount}}},
           {"grasp", {{"max_amplitude_m", opening_m}, {"fingertip_width_m", pad_width_m}}}};
 }

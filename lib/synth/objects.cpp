@@ -356,6 +356,138 @@ Cloud crop_to_objects(const Cloud& cloud, Camera& cam, int margin, int table_rin
   return out;
 }
 
+std::vector<Vector3d> surface_samples(const ObjectModel& o, double spacing) {
+  Vector3d lo = Vector3d::Constant(1e9), hi = Vector3d::Constant(-1e9);
+  for (const Shape& s : o.parts) {
+    const double r = bounding_radius(s);
+    lo = lo.cwiseMin(s.T_world_shape.translation() - Vector3d::Constant(r));
+    hi = hi.cwiseMax(s.T_world_shape.translation() + Vector3d::Constant(r));
+  }
+  std::vector<Vector3d> out;
+  for (int axis = 0; axis < 3; ++axis)
+    for (double sign : {-1.0, 1.0}) {
+      const int a = (axis + 1) % 3, b = (axis + 2) % 3;
+      Vector3d dir = Vector3d::Zero();
+      dir[axis] = -sign;
+      for (double u = lo[a]; u <= hi[a]; u += spacing)
+        for (double v = lo[b]; v <= hi[b]; v += spacing) {
+          Vector3d origin;
+          origin[axis] = sign > 0 ? hi[axis] + 0.01 : lo[axis] - 0.01;
+          origin[a] = u, origin[b] = v;
+          double best = -1;
+          for (const Shape& s : o.parts) {
+            const Isometry3d T = s.T_world_shape.inverse();
+            const double t = intersect(s, T * origin, T.linear() * dir);
+            if (t > 0 && (best < 0 || t < best)) best = t;
+          }
+          if (best > 0) out.push_back(origin + best * dir);
+        }
+    }
+  return out;
+}
+
+namespace {
+
+double distance_to(const Placed& o, const Vector3d& p_world) {
+  const Vector3d p = o.T_world_object.inverse() * p_world;
+  double best = std::numeric_limits<double>::infinity();
+  for (const Shape& s : o.model->parts) best = std::min(best, surface_distance(s, s.T_world_shape.inverse() * p));
+  return best;
+}
+
+// The objects' bounding spheres (world): a cheap bound before the samples.
+double bound_radius(const ObjectModel& m) {
+  return 0.5 * m.size_m.norm();
+}
+
+}  // namespace
+
+double object_gap(const Placed& a, const std::vector<Vector3d>& as, const Placed& b, const std::vector<Vector3d>& bs) {
+  // A sample farther from the other object's bounding sphere (its samples' reach, 5 mm more) than the gap
+  // so far, and outside it, cannot be nearer: skipped, the same minimum.
+  auto reach = [](const std::vector<Vector3d>& samples) {
+    double r = 0;
+    for (const Vector3d& p : samples) r = std::max(r, p.norm());
+    return r + 0.005;
+  };
+  double gap = std::numeric_limits<double>::infinity();
+  auto scan = [&](const Placed& from, const std::vector<Vector3d>& samples, const Placed& to, double to_reach) {
+    const Vector3d centre = to.T_world_object.translation();
+    for (const Vector3d& p : samples) {
+      const Vector3d w = from.T_world_object * p;
+      const double bound = (w - centre).norm() - to_reach;
+      if (bound > 0 && bound > gap) continue;
+      gap = std::min(gap, distance_to(to, w));
+    }
+  };
+  scan(a, as, b, reach(bs));
+  scan(b, bs, a, reach(as));
+  return gap;
+}
+
+std::vector<Placed> clutter_scene(const std::vector<ObjectModel>& cat, std::uint64_t seed, double touching,
+                                  const Eigen::Vector2d& half) {
+  std::uint64_t state = mix(seed * 0x9e3779b97f4a7c15ull + 7);
+  auto uniform = [&]() {  // [0, 1), splitmix64: the same numbers with every standard library
+    state = mix(state);
+    return double(state >> 11) / 9007199254740992.0;
+  };
+  const int count = 3 + int(uniform() * 4);
+  std::vector<Placed> placed;
+  std::vector<std::vector<Vector3d>> samples;
+  // The gap to every placed object: those whose bounding spheres are far are skipped.
+  auto nearest_gap = [&](const Placed& p, const std::vector<Vector3d>& ps, std::size_t skip) {
+    double gap = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < placed.size(); ++k) {
+      if (k == skip) continue;
+      const double centres = (p.T_world_object.translation() - placed[k].T_world_object.translation()).head<2>().norm();
+      if (centres > bound_radius(*p.model) + bound_radius(*placed[k].model) + 0.02) continue;
+      gap = std::min(gap, object_gap(p, ps, placed[k], samples[k]));
+    }
+    return gap;
+  };
+  for (int n = 0; n < count; ++n) {
+    for (int attempt = 0; attempt < 200; ++attempt) {
+      const ObjectModel& m = cat[std::size_t(uniform() * double(cat.size())) % cat.size()];
+      const std::vector<Pose> poses = resting_poses(m);
+      const Pose& pose = poses[std::size_t(uniform() * double(poses.size())) % poses.size()];
+      const Matrix3d R = Rz(2 * kPi * uniform()) * pose.T_world_object.linear();
+      const std::vector<Vector3d> ps = surface_samples(m);
+      Placed p{&m, rest(m, R), pose.name};
+      const bool touch = !placed.empty() && uniform() < touching;
+      if (touch) {
+        // Beside a placed object, in a random direction, moved until the gap is 2-6 mm.
+        const std::size_t k = std::size_t(uniform() * double(placed.size())) % placed.size();
+        const double angle = 2 * kPi * uniform(), want = 0.002 + 0.004 * uniform();
+        const Eigen::Vector2d dir(std::cos(angle), std::sin(angle));
+        const Eigen::Vector2d from = placed[k].T_world_object.translation().head<2>();
+        auto at = [&](double distance) {
+          Placed q = p;
+          q.T_world_object = rest(m, R, from.x() + distance * dir.x(), from.y() + distance * dir.y());
+          return q;
+        };
+        double near = 0, far = bound_radius(m) + bound_radius(*placed[k].model) + 0.01;
+        for (int it = 0; it < 24; ++it) {  // the gap grows with the distance along the direction
+          const double mid = 0.5 * (near + far);
+          (object_gap(at(mid), ps, placed[k], samples[k]) < want ? near : far) = mid;
+        }
+        p = at(far);
+        const double gap = object_gap(p, ps, placed[k], samples[k]);
+        if (gap < 0.0015 || gap > 0.0065 || nearest_gap(p, ps, k) < 0.0015) continue;
+      } else {
+        p.T_world_object = rest(m, R, (2 * uniform() - 1) * half.x(), (2 * uniform() - 1) * half.y());
+        if (nearest_gap(p, ps, placed.size()) < 0.015) continue;
+      }
+      const Vector3d c = p.T_world_object.translation();
+      if (std::abs(c.x()) > half.x() + 0.03 || std::abs(c.y()) > half.y() + 0.03) continue;
+      placed.push_back(p);
+      samples.push_back(ps);
+      break;
+    }
+  }
+  return placed;
+}
+
 Vector3d centre_of_mass(const ObjectModel& o) {
   if (o.parts.size() == 1 && o.parts[0].kind == ShapeKind::mesh) return o.parts[0].mesh->volume_centroid();
   // The union of the parts, sampled on a grid over the bounding box.

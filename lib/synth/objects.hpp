@@ -73,6 +73,22 @@ nlohmann::json truth_json(const Camera& camera, const std::vector<Placed>& objec
 /// pixels farther than that from every object pixel become "no return".
 Cloud crop_to_objects(const Cloud& cloud, Camera& camera, int margin_px, int table_ring_px = -1);
 
+/// Points on an object's surface (object frame), about `spacing_m` apart: where
+/// rays from the six faces of its bounding box meet it.
+std::vector<Eigen::Vector3d> surface_samples(const ObjectModel& object, double spacing_m = 0.003);
+
+/// The smallest distance between two placed objects' surfaces (negative: they
+/// overlap), from each one's surface samples (object frame) to the other's shape.
+double object_gap(const Placed& a, const std::vector<Eigen::Vector3d>& a_samples, const Placed& b,
+                  const std::vector<Eigen::Vector3d>& b_samples);
+
+/// A cluttered table (geograsp-synth clutter): 3-6 objects of the catalogue in
+/// random resting poses and yaws, drawn from `seed`, inside x, y within
+/// +-half_extent_m; each placed touching an earlier one (a gap of 2-6 mm) with
+/// probability `touching`, else at least 1.5 cm from every other. Deterministic.
+std::vector<Placed> clutter_scene(const std::vector<ObjectModel>& catalogue, std::uint64_t seed, double touching = 0.4,
+                                  const Eigen::Vector2d& half_extent_m = Eigen::Vector2d(0.22, 0.16));
+
 /// Centre of mass (uniform density) of an object, object frame.
 Eigen::Vector3d centre_of_mass(const ObjectModel& object);
 

@@ -332,7 +332,7 @@ TEST_CASE("cli batch: references beside the clouds and in a manifest", "[batch][
 TEST_CASE("cli batch: killed at random moments, then resumed", "[batch][cli][signals]") {
   test::TempDir box;
   const std::string inputs = test::source_path("data/samples/objects");
-  const std::string common = inputs + " --set output.timings=false -q -j 2";
+  const std::string common = inputs + " --set output.timings=false --set grasp.clearance=false -q -j 2";
   const auto start = std::chrono::steady_clock::now();
   Cli r = cli(box, "batch " + common + " -o " + box.file("full.jsonl") + " --summary " + box.file("full.json"));
   REQUIRE(r.status == 0);

@@ -6,6 +6,7 @@
 
 #include "eval/truth.hpp"
 #include "helpers.hpp"
+#include "robot/hand_pose.hpp"
 
 namespace {
 
@@ -155,7 +156,7 @@ TEST_CASE("completed: the mirrored object's centre lies nearer the true one than
 
 TEST_CASE("completed (the default) holds where the paper's method does not, on bundled objects", "[truth][method]") {
   // One of each basic kind and pose family; scored by closing the hand on the true shape.
-  std::size_t paper_holds = 0, ours_holds = 0, n = 0;
+  std::size_t paper_holds = 0, ours_holds = 0, ours_clear = 0, n = 0;
   for (const std::string name : {"coke_standing", "coke_lying_z", "chips_lying_x", "milk_on_side_yaw45",
                                  "cracker_box_standing_yaw90", "juice_on_back", "pink_ball_standing",
                                  "sugar_box_standing", "tomato_soup_can_lying_yaw45", "mustard_bottle_standing"}) {
@@ -167,13 +168,17 @@ TEST_CASE("completed (the default) holds where the paper's method does not, on b
     const auto p = geograsp::score_against_truth(truth, paper.loaded.cloud, paper.result, paper.settings);
     const auto o = geograsp::score_against_truth(truth, ours.loaded.cloud, ours.result, ours.settings);
     INFO(name << ": " << o["per_object"].dump());
-    CHECK(o["objects"][0]["success"].get<bool>());
-    paper_holds += p["objects"][0]["success"].get<bool>();
-    ours_holds += o["objects"][0]["success"].get<bool>();
+    CHECK(o["objects"][0]["success_without_collisions"].get<bool>());  // holds (its hand is another test's)
+    paper_holds += p["objects"][0]["success_without_collisions"].get<bool>();
+    ours_holds += o["objects"][0]["success_without_collisions"].get<bool>();
+    ours_clear += o["objects"][0]["success"].get<bool>();
     ++n;
   }
   CHECK(ours_holds == n);
   CHECK(paper_holds <= n / 2);
+  // With the hand's collisions counted: the cracker box standing turned 90 degrees is grasped across its
+  // 6 cm, and its completed back lies 3 mm short of the true one: a fingertip at the pre-shape touches it.
+  CHECK(ours_clear >= n - 1);
 }
 
 TEST_CASE("completed: on the Horn standing, the line moves down to the shoulder it touches, and holds", "[truth][method]") {
@@ -191,4 +196,41 @@ TEST_CASE("completed: on the Horn standing, the line moves down to the shoulder 
     CHECK_FALSE(a["objects"][0]["success"].get<bool>());
     CHECK(b["objects"][0]["success"].get<bool>());
   }
+}
+
+TEST_CASE("truth: the hand in the true scene meets a neighbour, the table and its own object", "[truth][clearance]") {
+  // A 6 x 8 x 20 cm box standing on a table 10 cm below its centre (z up), grasped across x at its centre;
+  // the hand as the method places it (the thumb on the side that keeps the palm higher).
+  const geograsp::Settings s;
+  std::vector<TrueObject> scene = {object(ShapeKind::box, {0.06, 0.08, 0.20})};
+  scene[0].label = 2, scene[0].name = "box";
+  const TruePlane table = table_below(0.10);
+  const std::array<geograsp::Vec3, 2> contacts = {geograsp::Vec3(-0.03f, 0, 0), geograsp::Vec3(0.03f, 0, 0)};
+  const geograsp::HandPose h =
+      geograsp::hand_pose(contacts, geograsp::Vec3(0, 0, 1), geograsp::Vec3(0, 0, 1), s.hand, s.grasp.max_amplitude_m);
+  CHECK_FALSE(geograsp::scene_collision(scene, 0, table, h, s.hand, 0.0).hit);
+  // A neighbour 5 mm beside the thumb's contact: the thumb's tip (24 mm) cannot go down there.
+  TrueObject neighbour = object(ShapeKind::box, {0.06, 0.08, 0.20});
+  neighbour.label = 3, neighbour.name = "neighbour";
+  neighbour.T_camera_object.translation() = Vector3d(-0.065, 0, 0);
+  scene.push_back(neighbour);
+  const geograsp::SceneCollision c = geograsp::scene_collision(scene, 0, table, h, s.hand, 0.0);
+  REQUIRE(c.hit);
+  CHECK(c.with == "object");
+  CHECK(c.label == 3);
+  CHECK(c.name == "neighbour");
+  // 10 cm further away it is out of the way.
+  scene[1].T_camera_object.translation() = Vector3d(-0.165, 0, 0);
+  CHECK_FALSE(geograsp::scene_collision(scene, 0, table, h, s.hand, 0.0).hit);
+  // The table 2 cm below the contacts: under the palm or a finger.
+  const geograsp::SceneCollision low = geograsp::scene_collision(scene, 0, table_below(0.02), h, s.hand, 0.0);
+  REQUIRE(low.hit);
+  CHECK(low.with == "table");
+  // Contacts 3 cm inside the box: the fingers at the pre-shape start inside it.
+  const std::array<geograsp::Vec3, 2> inside = {geograsp::Vec3(-0.005f, 0, 0), geograsp::Vec3(0.005f, 0, 0)};
+  const geograsp::HandPose tight =
+      geograsp::hand_pose(inside, geograsp::Vec3(0, 0, 1), geograsp::Vec3(0, 0, 1), s.hand, s.grasp.max_amplitude_m);
+  const geograsp::SceneCollision own = geograsp::scene_collision(scene, 0, table, tight, s.hand, 0.0);
+  REQUIRE(own.hit);
+  CHECK(own.with == "target");
 }

@@ -52,10 +52,17 @@ TEST_CASE("osd_learn33: every object of the scene gets a grasp on its own points
   }
   CHECK(with_grasp >= 4);
   CHECK(segmentation_recall(r) >= 0.8);
-  // Nearest first.
-  for (std::size_t i = 1; i < r.result.pick_order.size(); ++i)
-    CHECK(r.result.objects[std::size_t(r.result.pick_order[i - 1])].distance_to_camera_m <=
-          r.result.objects[std::size_t(r.result.pick_order[i])].distance_to_camera_m);
+  // Nearest first, among the objects that wait for none (pick_order.hpp: resting on another, blocked).
+  std::vector<const ObjectResult*> free;
+  for (int id : r.result.pick_order) {
+    const ObjectResult& o = r.result.objects[std::size_t(id)];
+    bool below = false;
+    for (const ObjectResult& other : r.result.objects)
+      below = below || std::count(other.rests_on.begin(), other.rests_on.end(), id) > 0;
+    if (!below && o.blocked_by.empty()) free.push_back(&o);
+  }
+  for (std::size_t i = 1; i < free.size(); ++i)
+    CHECK(free[i - 1]->distance_to_camera_m <= free[i]->distance_to_camera_m);
 }
 
 TEST_CASE("the OSD scenes are segmented like their ground truth by the paper's method", "[real]") {
@@ -177,7 +184,9 @@ TEST_CASE("osd scenes, completed (the default): a grasp across each object, or t
         ++flat;
         continue;
       }
-      CHECK((o.status == ObjectStatus::ok || o.status == ObjectStatus::too_wide));
+      // Or blocked: no grasp's hand clears its neighbours and the table (these boxes touch).
+      CHECK((o.status == ObjectStatus::ok || o.status == ObjectStatus::too_wide || o.status == ObjectStatus::blocked));
+      if (o.status == ObjectStatus::blocked) CHECK(o.grasps_rejected > 0);
       if (o.grasps.empty()) continue;
       ++with_grasp;
       const Grasp& g = o.grasps[0];
@@ -191,7 +200,9 @@ TEST_CASE("osd scenes, completed (the default): a grasp across each object, or t
       CHECK(std::abs(u.dot(r.result.table.plane.normal)) <= std::sin(0.175f) + 1e-4f);
       for (const Vec3& p : g.contacts) CHECK(r.result.table.plane.signed_distance(p) > 0.012f);
     }
-    CHECK(with_grasp + 1 + flat >= r.result.objects.size());
+    std::size_t blocked = 0;
+    for (const ObjectResult& o : r.result.objects) blocked += o.status == ObjectStatus::blocked;
+    CHECK(with_grasp + blocked + 1 + flat >= r.result.objects.size());
   }
 }
 
@@ -268,7 +279,8 @@ TEST_CASE("completed: the cutting plane meets every object (its mirror plane sta
     for (const ObjectResult& o : r.result.objects) {
       INFO("object " << o.id << " " << to_string(o.status) << " " << o.message);
       CHECK(o.cutting_points > 0);
-      CHECK(o.status == ObjectStatus::ok);
+      // A grasp, or none whose hand clears the scene (grasp.clearance; the cut is what this test is about).
+      CHECK((o.status == ObjectStatus::ok || o.status == ObjectStatus::blocked));
     }
   }
 }
@@ -299,7 +311,10 @@ TEST_CASE("VIEWPOINT: a viewer convention is ignored, a real pose is honoured", 
   for (std::size_t k = 0; k < a.objects.size(); ++k) {
     const double na = double(a.objects[k].indices.size()), nb = double(b.result.objects[k].indices.size());
     CHECK(std::abs(na - nb) <= 0.01 * nb);
-    CHECK((a.objects[k].grasps[0].contacts[0] - b.result.objects[k].grasps[0].contacts[0]).norm() < 0.005f);
+    CHECK(a.objects[k].status == b.result.objects[k].status);
+    REQUIRE(a.objects[k].grasps.size() == b.result.objects[k].grasps.size());
+    if (!a.objects[k].grasps.empty())
+      CHECK((a.objects[k].grasps[0].contacts[0] - b.result.objects[k].grasps[0].contacts[0]).norm() < 0.005f);
   }
 }
 

@@ -52,7 +52,7 @@ Image decode_png(const std::string& png) {
 }  // namespace
 
 TEST_CASE("render: PNG of the requested size, contacts drawn where they project", "[render]") {
-  const test::Run run = test::run_file(test::sample("osd_learn33.pcd"));
+  const test::Run run = test::run_file(test::sample("osd_learn33.pcd"), {"grasp.clearance=false"});
   std::size_t with_grasp = 0;
   for (const auto& o : run.result.objects) with_grasp += !o.grasps.empty();
   REQUIRE(with_grasp >= 5);

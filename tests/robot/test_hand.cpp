@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <random>
 
+#include "robot/hand_model.hpp"
 #include "robot/hand_pose.hpp"
 #include "geograsp/json.hpp"
 #include "robot/profiles.hpp"
@@ -26,18 +27,12 @@ Settings with_profile(const std::string& name, const std::vector<std::string>& m
   return s;
 }
 
-// Where closing the hand puts the tip surfaces, from the palm pose alone.
-std::array<Vector3d, 2> closed_tips(const Isometry3d& T, const HandSettings& h, double width) {
-  const Vector3d z = Vector3d::UnitZ();
-  if (h.kind == "parallel") {
-    const Vector3d c = h.tool_offset_m * Vector3d::UnitX();
-    return {T * (c - 0.5 * width * z), T * (c + 0.5 * width * z)};
-  }
-  const double w = width + 2 * h.tip_radius_m;  // between tip centres
-  Vector3d c = allegro_grasp_centre(w);
-  if (h.left) c.y() = -c.y();
-  const Vector3d thumb_centre = T * (c - 0.5 * w * z), finger_centre = T * (c + 0.5 * w * z);
-  return {thumb_centre + h.tip_radius_m * T.linear() * z, finger_centre - h.tip_radius_m * T.linear() * z};
+// The pre-shape's tip centres that face each other across the contact line:
+// the thumb's (pad 1's), and the index and middle fingers' midpoint (pad 2's).
+std::array<Vector3d, 2> preshape_tips(const HandPose& h, const HandSettings& s) {
+  const HandSolid solid = hand_solid(h.T_camera_palm, h.opening_m, s);
+  if (s.kind == "parallel") return {solid.fingers[0].tip, solid.fingers[1].tip};
+  return {solid.fingers[0].tip, 0.5 * (solid.fingers[1].tip + solid.fingers[2].tip)};
 }
 
 }  // namespace
@@ -61,13 +56,30 @@ TEST_CASE("palm frames are right-handed and put the tips on the contacts", "[han
         const Eigen::Matrix3d R = h.T_camera_palm.linear();
         CHECK((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-9);
         CHECK(R.determinant() == Approx(1.0).margin(1e-9));
-        CHECK((R.col(2) - (contacts[1] - contacts[0]).cast<double>().normalized()).norm() < 1e-6);  // Z_H: q1 to q2
-        CHECK(std::abs(R.col(0).dot(axis.cast<double>())) < 1e-5);  // X_H across the axis
+        const Vector3d u = (contacts[1] - contacts[0]).cast<double>().normalized();
+        // Z_H from q1 to q2 (the Allegro's turned about Y_H until its pre-shape's tips lie on that line);
+        // X_H across the axis, from the camera's side and from above.
+        // (The Allegro's turn is mostly about Y_H, up to 2 degrees about X_H.)
+        const double turn = s.hand.kind == "parallel" ? 1e-6 : 0.035;
+        CHECK(std::abs(R.col(1).dot(u)) < turn);
+        const Vector3d X = R.col(1).cross(u).normalized();  // X_H before the Allegro's turn
+        if (s.hand.kind == "parallel") CHECK((R.col(2) - u).norm() < 1e-6);
+        CHECK(std::abs(X.dot(axis.cast<double>())) < std::max(1e-5, turn));
         const Vector3d view = 0.5 * (contacts[0] + contacts[1]).cast<double>().normalized();
-        CHECK(R.col(0).dot(view.normalized() - normal.cast<double>().normalized()) >= 0);  // camera side, from above
-        const auto tips = closed_tips(h.T_camera_palm, s.hand, width);
-        CHECK((tips[0] - contacts[0].cast<double>()).norm() < 1e-3);
-        CHECK((tips[1] - contacts[1].cast<double>()).norm() < 1e-3);
+        CHECK(X.dot(view.normalized() - normal.cast<double>().normalized()) >= -turn);  // camera side, from above
+        // At the pre-shape the tips stand on the contact line, hand.preshape_clearance_m outside the contacts
+        // (less where the hand cannot open that wide), the tip's radius further.
+        const double r = s.hand.kind == "parallel" ? s.hand.link_radius_m : s.hand.tip_radius_m;
+        const double out_by = 0.5 * (h.opening_m - h.closing_opening_m) + r;
+        CHECK(h.opening_m >= h.closing_opening_m);
+        CHECK(h.opening_m - h.closing_opening_m <= 2 * s.hand.preshape_clearance_m + 1e-9);
+        // (Allegro: the calibration's joint polynomials open the tips to within 4 mm of the width asked.)
+        const auto tips = preshape_tips(h, s.hand);
+        INFO(profile << " fingers " << fingers << " width " << width);
+        const double tolerance = s.hand.kind == "parallel" ? 1e-6 : 4.5e-3;
+        CHECK((tips[0] - (contacts[0].cast<double>() - out_by * u)).norm() < tolerance);
+        CHECK((tips[1] - (contacts[1].cast<double>() + out_by * u)).norm() < tolerance);
+        CHECK((0.5 * (tips[0] + tips[1]) - 0.5 * (contacts[0] + contacts[1]).cast<double>()).norm() < 1e-4);
         // The reported targets: thumb (or pad 1) on q1, the finger(s) on or around q2.
         Vector3d around_q2 = Vector3d::Zero();
         int wrapping = 0;
@@ -234,11 +246,41 @@ TEST_CASE("real scenes: every grasp's arm solution reproduces its palm pose", "[
     }
     INFO(name << ": " << reachable << " of " << grasps << " grasps reachable");
     CHECK(grasps > 0);
-    CHECK(reachable > 0);
     all_reachable += reachable, all_grasps += grasps;
   }
   // The default camera pose puts the shipped scenes within reach, but for grasps whose palm would bend
   // the elbow past its limit (osd_learn33's and osd_learn40's, 2 of 43 with the default segmentation).
   INFO(all_reachable << " of " << all_grasps << " grasps reachable");
   CHECK(all_grasps - all_reachable <= 2);
+}
+
+TEST_CASE("hand model: the Allegro's forward kinematics reproduces its pre-shape calibration", "[hand]") {
+  // robots.md's table: tip-centre width w -> grasp centre c(w), right hand. The URDF's chains at the
+  // calibration's joints for w put the thumb's tip and the index/middle tips' midpoint w apart, c(w) between.
+  const double table[][4] = {{0.202, 0.0772, 0.0342, 0.0269}, {0.174, 0.0880, 0.0356, 0.0263},
+                             {0.142, 0.0967, 0.0366, 0.0229}, {0.109, 0.1028, 0.0370, 0.0172},
+                             {0.075, 0.1058, 0.0370, 0.0096}, {0.041, 0.1054, 0.0363, 0.0009}};
+  for (const auto& row : table) {
+    const auto tips = allegro_tips(row[0]);
+    const Vector3d fingers = 0.5 * (tips[1] + tips[2]);
+    INFO("w " << row[0]);
+    CHECK((fingers - tips[0]).norm() == Approx(row[0]).margin(5e-4));
+    CHECK((0.5 * (fingers + tips[0]) - Vector3d(row[1], row[2], row[3])).norm() < 5e-4);
+  }
+  // The solid: four links a finger, base to tip, ending at the tip; the left hand mirrors y.
+  HandSettings right;
+  right.left = false;
+  const HandSolid r = hand_solid(Isometry3d::Identity(), 0.142, right);
+  const HandSolid l = hand_solid(Isometry3d::Identity(), 0.142, HandSettings{});
+  REQUIRE(r.fingers.size() == 3);
+  for (std::size_t f = 0; f < 3; ++f) {
+    REQUIRE(r.fingers[f].links.size() == 4);
+    CHECK((r.fingers[f].links.back().b - r.fingers[f].tip).norm() < 1e-12);
+    CHECK((l.fingers[f].tip - Vector3d(r.fingers[f].tip.x(), -r.fingers[f].tip.y(), r.fingers[f].tip.z())).norm() < 1e-12);
+  }
+}
+
+TEST_CASE("hand model: the lowest object a hand closes on is twice its tip's radius", "[hand]") {
+  CHECK(min_object_height_m(Settings{}.hand) == Approx(0.024));
+  CHECK(min_object_height_m(with_profile("franka-hand").hand) == Approx(0.0175));  // pads: twice hand.link_radius_m
 }

@@ -40,6 +40,30 @@ TEST_CASE("synth: regenerating the bundled set gives byte-identical files", "[sy
   }
 }
 
+TEST_CASE("synth: the clutter set's first scenes regenerate byte for byte, its objects apart", "[synth][clutter]") {
+  test::TempDir tmp;
+  fs::create_directory_symlink(test::source_path("data/samples/meshes"), tmp.file("meshes"));
+  const std::string cmd = std::string(GEOGRASP_SYNTH) + " clutter " + tmp.file("clutter") + " --count 2 --meshes " +
+                          tmp.file("meshes") + " > /dev/null";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  for (const char* name : {"clutter_000.pcd", "clutter_000.truth.json", "clutter_001.pcd", "clutter_001.truth.json"}) {
+    INFO(name);
+    CHECK(test::read_bytes(test::source_path(std::string("data/samples/clutter/") + name)) ==
+          test::read_bytes(tmp.file(std::string("clutter/") + name)));
+  }
+  // The placement: 3-6 objects, none overlapping another.
+  const std::vector<ObjectModel> cat = catalogue(test::source_path("data/samples/meshes"));
+  for (std::uint64_t seed = 1; seed < 6; ++seed) {
+    const std::vector<Placed> placed = clutter_scene(cat, seed);
+    CHECK(placed.size() >= 3);
+    CHECK(placed.size() <= 6);
+    for (std::size_t a = 0; a < placed.size(); ++a)
+      for (std::size_t b = a + 1; b < placed.size(); ++b)
+        CHECK(object_gap(placed[a], surface_samples(*placed[a].model), placed[b], surface_samples(*placed[b].model)) >
+              0.001);
+  }
+}
+
 TEST_CASE("synth: the sensor model's noise, quantization and dropouts", "[synth]") {
   // A wall 0.8 m in front of the camera, then tilted 85 degrees.
   ObjectModel wall{"wall", "box", Vector3d(2, 0.01, 2), {}, "", 1};

@@ -23,6 +23,8 @@ enum class ObjectStatus {
   too_few_points,       ///< fewer than grasp.min_object_points after outlier removal
   empty_cutting_cloud,  ///< no point within grasp.cutting_plane_distance_m of the cutting plane
   degenerate,           ///< no extent to grasp across (all points equal, or p1 = p2)
+  blocked,              ///< grasp.clearance: no grasp's hand clears the scene (blocked_by: the objects in the way)
+  too_flat,             ///< lower above the table than the hand can close on without its tips meeting the table
 };
 const char* to_string(ObjectStatus status);
 
@@ -62,6 +64,16 @@ struct ObjectResult {
   std::string message;
   std::vector<Grasp> grasps;
   double time_ms = 0.0;  ///< grasping areas and ranking (the paper's Table 3 measure)
+  double height_m = 0.0;  ///< highest point above the table (0 without one)
+  /// grasp.method = completed: the mirrored hidden side (camera frame), which the
+  /// other objects' hands must clear too.
+  std::vector<Vec3> hidden_points;
+  /// grasp.clearance: grasps whose hand met the scene before the kept one (or all
+  /// tried, when blocked), and the objects they met (ids, ascending).
+  std::size_t grasps_rejected = 0;
+  std::vector<int> blocked_by;
+  bool blocked_by_table = false;  ///< a rejected grasp's hand met the table
+  std::vector<int> rests_on;  ///< objects this one stands on (shadows overlap, lifted above their bottom)
 };
 
 struct StageTimes {
@@ -75,7 +87,12 @@ struct SceneResult {
   TableFit table;                      ///< the RANSAC result (when run)
   Vec3 table_normal = Vec3(0, -1, 0);  ///< camera frame, towards the camera: the one the rules used
   std::vector<ObjectResult> objects;
-  std::vector<int> pick_order;        ///< ids of objects with a grasp, nearest the camera first
+  /// Ids of the objects to pick, in order (pick_order.hpp): real grasps nearest
+  /// the camera first, an object resting on another before it, a blocked one after
+  /// the objects in its way; objects with no grasp or only a fallback are left out.
+  std::vector<int> pick_order;
+  /// The objects left out of pick_order, each with why.
+  std::vector<std::pair<int, std::string>> not_picked;
   std::vector<Vec3> points_camera;     ///< the input in the camera frame (NaNs kept), as the stages saw it
   std::vector<std::uint32_t> cropped;  ///< input indices inside the crop box (stage 1), ascending
   std::vector<std::uint32_t> labels;   ///< per input point: 0 none/removed, 1 table, 2 + k object k (point_label)

@@ -81,7 +81,8 @@ struct TableFit {
 /// Stage 10: the palm frame O_H with its pre-grasp and lift, and the fingertip targets.
 struct HandPose {
   Eigen::Isometry3d T_camera_palm, T_camera_pregrasp, T_camera_lift;  ///< palm poses (camera frame)
-  double opening_m = 0;  ///< allegro: between tip centres; parallel: between pads
+  double opening_m = 0;  ///< at the pre-shape: allegro between tip centres, parallel between pads
+  double closing_opening_m = 0;  ///< the same where the fingers touch the contacts
   std::vector<std::pair<std::string, Eigen::Vector3d>> fingertips;      ///< contact targets, camera frame
   std::vector<std::pair<std::string, std::array<double, 4>>> joints_rad;  ///< Allegro pre-shape per finger
   bool joints_within_limits = true;

@@ -108,11 +108,15 @@ struct GraspSettings {
   double line_normal_window_m = 0.02;  ///< hull edges this near a contact give its normal
   double line_max_tilt_rad = 0.175;    ///< lines at most this steep to the table
   double line_width_weight_rad_per_m = 1.0;  ///< cost = worst closure angle + this x width
-  std::int64_t line_planes = 3;               ///< cutting planes searched around the centre
+  std::int64_t line_planes = 5;               ///< cutting planes searched around the centre
   double line_plane_step_m = 0.01;            ///< between two of them, along the axis
   double line_offset_weight_rad_per_m = 5.0;  ///< cost per metre of a plane's offset from the centre
   double line_support_radius_m = 0.005;       ///< the line moves along the axis to its contacts' points this near
   double centre_slice_m = 0.005;              ///< slices of the volume whose centroid is the centre
+  bool clearance = true;                  ///< keep the best grasp whose hand clears the observed scene
+  double clearance_margin_m = 0.004;      ///< ... the hand grown by this against the scene's points
+  std::int64_t clearance_candidates = 32; ///< ... trying at most this many grasps per object, best first
+  double clearance_step_m = 0.01;         ///< ... with the hand tested every this far along the approach
 };
 
 /// Hand pose (paper, "Estimation of hand pose"). A profile (hand.profile) sets
@@ -138,6 +142,8 @@ struct HandSettings {
   /// The palm as a box in the palm frame (Allegro URDF base_link collision box), for collision checks.
   std::array<double, 3> palm_box_centre_m = {-0.0093, 0.0, -0.0475};
   std::array<double, 3> palm_box_size_m = {0.0408, 0.113, 0.095};
+  double preshape_clearance_m = 0.025;  ///< at the pre-shape each fingertip stands this far outside its contact
+  double link_radius_m = 0.011;        ///< finger links as capsules of this radius (parallel: the pads' spheres)
 };
 
 /// The arm: a 7-DoF S-R-S arm (PA-10) with closed-form inverse kinematics.
@@ -415,6 +421,18 @@ void for_each_param(S& s, F&& f) {
     ParamSpec{"m", "completed: the object's centre across the table is the centroid of its volume, taken as "
                    "slices this thick, each the convex hull of the shadow of everything above it.",
               0.001, 0.1});
+  f("grasp.clearance", s.grasp.clearance,
+    ParamSpec{"", "Keep each object's best grasp whose hand (palm box, finger links, tips along their closing paths, "
+                  "and all of it along the approach from the pre-grasp) clears the observed scene: the other "
+                  "objects' points, their mirrored hidden sides (completed) and the table; none: status blocked."});
+  f("grasp.clearance_margin_m", s.grasp.clearance_margin_m,
+    ParamSpec{"m", "The hand is grown by this against the scene's points (sensor noise, a point's spacing).", 0,
+              0.05});
+  f("grasp.clearance_candidates", s.grasp.clearance_candidates,
+    ParamSpec{"", "Grasps tried per object, best first (completed: lines through the centre; paper: ranked pairs).",
+              1, 1000});
+  f("grasp.clearance_step_m", s.grasp.clearance_step_m,
+    ParamSpec{"m", "The hand is tested at poses this far apart from the pre-grasp to the grasp.", 0.001, 0.1});
   f("grasp.original_filters", s.grasp.original_filters,
     ParamSpec{"",
               "Apply the original implementation's filters, which the paper does not describe: candidates no "
@@ -458,6 +476,15 @@ void for_each_param(S& s, F&& f) {
     ParamSpec{"m", "Centre of the palm's collision box in the palm frame (Allegro: its URDF base_link box).", -1, 1});
   f("hand.palm_box_size_m", s.hand.palm_box_size_m,
     ParamSpec{"m", "Size of the palm's collision box along X_H, Y_H, Z_H (Allegro: 0.0408 x 0.113 x 0.095).", 0, 1});
+  f("hand.preshape_clearance_m", s.hand.preshape_clearance_m,
+    ParamSpec{"m", "At the pre-shape (and on the approach) each fingertip stands this far outside its contact; the "
+                   "pre-shape's joints are those of the wider opening, the palm stays where closing to the contacts "
+                   "needs it.",
+              0, 0.1});
+  f("hand.link_radius_m", s.hand.link_radius_m,
+    ParamSpec{"m", "The fingers' links as capsules of this radius in the collision tests (Allegro: its URDF's links "
+                   "are 19.6 x 27.5 mm boxes); parallel grippers: each pad a sphere of this radius.",
+              0, 0.1});
   f("arm.enabled", s.arm.enabled,
     ParamSpec{"", "Solve the arm's inverse kinematics for the pre-grasp, grasp and lift of every grasp."});
   f("arm.model", s.arm.model,

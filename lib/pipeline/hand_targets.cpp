@@ -1,0 +1,148 @@
+#include "pipeline/hand_targets.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <set>
+#include <sstream>
+
+#include "kernels/parallel.hpp"
+#include "robot/arm.hpp"
+#include "robot/clearance.hpp"
+#include "robot/hand_pose.hpp"
+
+namespace geograsp::detail {
+namespace {
+
+// The scene the hands must clear: every point above the table with its object
+// (or none), and each object's mirrored hidden side.
+SceneObstacles obstacles(const SceneResult& out, const std::vector<std::uint32_t>& above) {
+  std::vector<Vec3> points;
+  std::vector<int> owners;
+  for (std::uint32_t i : above) {
+    points.push_back(out.points_camera[i]);
+    owners.push_back(out.labels[i] >= 2 ? int(out.labels[i] - 2) : Collision::kUnsegmented);
+  }
+  for (const ObjectResult& o : out.objects)
+    for (const Vec3& p : o.hidden_points) points.push_back(p), owners.push_back(o.id);
+  return SceneObstacles(points, owners, out.table.found ? std::optional<Plane>(out.table.plane) : std::nullopt);
+}
+
+struct Option {
+  Grasp grasp;
+  bool reachable = true;
+};
+
+bool reaches(const ArmPlan& p) {
+  return p.pregrasp.reachable && p.grasp.reachable && p.lift.reachable;
+}
+
+std::string blocked_message(const ObjectResult& o, std::size_t tried, bool itself) {
+  std::ostringstream m;
+  m << "the hand of each of its " << tried << " grasps meets ";
+  std::vector<std::string> what;
+  for (int k : o.blocked_by) what.push_back("object " + std::to_string(k));
+  if (o.blocked_by_table) what.push_back("the table");
+  if (itself) what.push_back("the object itself (its fingers at the pre-shape)");
+  if (what.empty()) what.push_back("points above the table in no object");
+  for (std::size_t k = 0; k < what.size(); ++k) m << (k == 0 ? "" : k + 1 == what.size() ? " or " : ", ") << what[k];
+  return m.str();
+}
+
+}  // namespace
+
+void hand_and_arm_targets(SceneResult& out, const Settings& s, const std::vector<std::uint32_t>& above) {
+  const std::size_t top_k = std::size_t(s.grasp.top_k);
+  if (!s.hand.enabled) {
+    for (ObjectResult& o : out.objects)
+      if (o.grasps.size() > top_k) o.grasps.resize(top_k);
+    return;
+  }
+  const bool clearance = s.grasp.clearance;
+  const SceneObstacles scene = clearance ? obstacles(out, above) : SceneObstacles({}, {}, std::nullopt);
+  const ArmModel arm = ArmModel::from(s.arm);
+  const Eigen::Isometry3d T_base_camera = to_isometry(s.arm.T_base_camera);
+  const Eigen::Isometry3d T_palm_flange = to_isometry(s.hand.T_flange_palm).inverse();
+  const IkOptions ik{s.arm.rest_rad, s.arm.psi_step_rad, s.arm.margin_weight};
+  const bool thumb_choice = s.grasp.method == "completed" && out.table.found;
+
+  // One grasp as a hand: the thumb on either contact (ours, completed: the
+  // higher palm first); with grasp.clearance, then the same turned about the
+  // contact line by 45, -45, 90, -90 ... 180 degrees (another approach side).
+  auto options_of = [&](const Grasp& g, const Vec3& axis) {
+    std::vector<Option> options;
+    const int rolls = clearance ? 8 : 1;
+    for (int r = 0; r < rolls; ++r) {
+      const double roll = (r % 2 == 1 ? 1.0 : -1.0) * double((r + 1) / 2) * M_PI / 4;
+      Option first{g, true};
+      first.grasp.hand = hand_pose(g.contacts, axis, out.table_normal, s.hand, s.grasp.max_amplitude_m, roll);
+      options.push_back(first);
+      if (!thumb_choice) continue;
+      Option swapped{g, true};
+      std::swap(swapped.grasp.contacts[0], swapped.grasp.contacts[1]);
+      std::swap(swapped.grasp.normals[0], swapped.grasp.normals[1]);
+      std::swap(swapped.grasp.curvatures[0], swapped.grasp.curvatures[1]);
+      swapped.grasp.hand =
+          hand_pose(swapped.grasp.contacts, axis, out.table_normal, s.hand, s.grasp.max_amplitude_m, roll);
+      const bool higher = palm_height_m(*swapped.grasp.hand, out.table.plane, s.hand) >
+                          palm_height_m(*first.grasp.hand, out.table.plane, s.hand) + 1e-6;
+      options.insert(higher ? options.end() - 1 : options.end(), swapped);
+    }
+    return options;
+  };
+  auto plan = [&](Option& o) {
+    if (!s.arm.enabled) return;
+    const HandPose& h = *o.grasp.hand;
+    o.grasp.arm = plan_arm(arm,
+                           {T_base_camera * h.T_camera_pregrasp * T_palm_flange, T_base_camera * h.T_camera_palm * T_palm_flange,
+                            T_base_camera * h.T_camera_lift * T_palm_flange},
+                           ik);
+    o.reachable = reaches(*o.grasp.arm);
+  };
+
+  parallel_for(out.objects.size(), int(s.compute.threads), [&](std::size_t k) {
+    ObjectResult& o = out.objects[k];
+    std::vector<Grasp> kept;
+    std::set<int> in_way;
+    std::size_t tried = 0;
+    bool itself = false;  // the fingers at the pre-shape met the object's own points
+    for (const Grasp& g : o.grasps) {
+      if (kept.size() >= top_k) break;
+      ++tried;
+      std::vector<Option> options = options_of(g, o.axis.axis);
+      if (!clearance) {  // the paper's: the first side, planned as it is
+        plan(options.front());
+        kept.push_back(std::move(options.front().grasp));
+        continue;
+      }
+      // The first side whose hand clears the scene and that the arm reaches; else the first that clears.
+      std::optional<Option> chosen;
+      for (Option& option : options) {
+        const HandPose& h = *option.grasp.hand;
+        const Approach approach{s.hand.pregrasp_distance_m, s.grasp.clearance_step_m, h.opening_m,
+                                h.closing_opening_m, s.grasp.clearance_margin_m};
+        const Collision c = first_collision(scene, h.T_camera_palm, approach, s.hand, o.id);
+        if (c) {
+          if (c.with == Collision::kTable) o.blocked_by_table = true;
+          else if (c.with == o.id) itself = true;
+          else if (c.with >= 0) in_way.insert(c.with);
+          continue;
+        }
+        plan(option);
+        if (!chosen || (option.reachable && !chosen->reachable)) chosen = option;
+        if (chosen->reachable) break;
+      }
+      if (chosen) kept.push_back(std::move(chosen->grasp));
+      else ++o.grasps_rejected;
+    }
+    if (clearance && kept.empty() && !o.grasps.empty()) {
+      o.blocked_by.assign(in_way.begin(), in_way.end());
+      o.status = ObjectStatus::blocked;
+      o.message = blocked_message(o, tried, itself);
+    }
+    o.grasps = std::move(kept);
+  });
+}
+
+}  // namespace geograsp::detail

@@ -1,0 +1,79 @@
+// Ours: does the hand clear the scene? The observed scene as obstacles (every
+// point above the table with the object it belongs to, the neighbours'
+// mirrored hidden sides, and the table plane), in a hashed grid, tested
+// against the hand's solid (hand_model.hpp): the palm box and the finger
+// capsules at the grasp, each tip along its closing path, and all of it at
+// poses along the approach from the pre-grasp. GPD rejects every candidate
+// whose hand model meets the cloud; here the next best grasp gets its turn.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "geograsp/result.hpp"
+#include "robot/hand_model.hpp"
+
+namespace geograsp {
+
+/// What a hand met first: part is "palm", "finger", "tip path" or "approach";
+/// with: an object's id, kTable, or kUnsegmented (a point above the table in no object).
+struct Collision {
+  static constexpr int kNone = -3, kTable = -1, kUnsegmented = -2;
+  int with = kNone;
+  std::string part;
+  explicit operator bool() const { return with != kNone; }
+};
+
+/// The observed scene: points with owners (an object's id, or kUnsegmented),
+/// in cells of `cell_m`; the table plane when there is one.
+class SceneObstacles {
+ public:
+  SceneObstacles(const std::vector<Vec3>& points, const std::vector<int>& owners, const std::optional<Plane>& table,
+                 float cell_m = 0.02f);
+
+  /// The lowest owner other than `self` (kUnsegmented counts) of a point
+  /// within the capsule grown by `margin_m`; kNone when none is. With
+  /// `only_self`, the other way round: whether a point of `self` is there
+  /// (self, or kNone).
+  int capsule(const Capsule& c, double margin_m, int self, bool only_self = false) const;
+  int box(const SolidBox& b, double margin_m, int self, bool only_self = false) const;
+  /// Below the table plane (kTable), or kNone; no table: kNone.
+  int below_table(const Capsule& c) const;
+  int below_table(const SolidBox& b) const;
+
+ private:
+  struct Range {
+    std::uint32_t begin, end;
+  };
+  float inv_cell_;
+  std::optional<Plane> table_;
+  std::vector<float> x_, y_, z_;  // the points, cell by cell
+  std::vector<int> owner_;
+  std::unordered_map<std::uint64_t, Range> cells_;
+  template <class Inside>
+  int scan(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, int self, bool only_self, Inside inside) const;
+};
+
+/// How a hand approaches and closes: the pre-grasp's distance back along X_H,
+/// the step between tested poses, the tip-centre openings at the pre-shape and
+/// where the tips touch, the margin against points.
+struct Approach {
+  double pregrasp_distance_m = 0.10, step_m = 0.01;
+  double preshape_opening_m = 0, closing_opening_m = 0;
+  double margin_m = 0.004;
+};
+
+/// The first collision of the hand at T_camera_palm (its grasp pose) with the
+/// scene, `self` being the grasped object: the palm and the fingers at the
+/// pre-shape, the tips along their closing paths, then the hand at the
+/// pre-shape at poses back along X_H to the pre-grasp. The fingers at the
+/// pre-shape, and the palm, must also clear `self`'s own points (with: self).
+/// Tests are ordered cheap and likely first.
+Collision first_collision(const SceneObstacles& scene, const Eigen::Isometry3d& T_camera_palm, const Approach& approach,
+                          const HandSettings& hand, int self);
+
+}  // namespace geograsp

@@ -1,0 +1,70 @@
+// The hand as a solid, for collision tests: the palm box, each finger's links
+// as capsules and its tip as a sphere, placed by forward kinematics at a
+// pre-shape. The method tests it against the observed scene (clearance.hpp),
+// the truth scorer against the true shapes (eval/truth.cpp).
+//
+// Allegro v4: finger bases, link lengths and joint axes of its URDF
+// (../shared/reference/robots.md), right-handed and mirrored in y for the left
+// hand; the pre-shape joints of the aurobot calibration for a tip-centre
+// opening w. With them the forward kinematics reproduces the calibration's
+// grasp centre c(w) and opening w to 0.2 mm (tests/robot/test_hand.cpp),
+// so the solid and the palm pose agree. Parallel grippers: each pad a sphere
+// of hand.link_radius_m behind its contact, its finger a capsule from there
+// back along X_H to the palm frame.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <array>
+#include <string>
+#include <vector>
+
+#include "geograsp/settings.hpp"
+
+namespace geograsp {
+
+/// A segment swept by a sphere (a = b: a sphere), camera frame.
+struct Capsule {
+  Eigen::Vector3d a = Eigen::Vector3d::Zero(), b = Eigen::Vector3d::Zero();
+  double radius_m = 0;
+};
+
+/// An oriented box: T_camera_box maps box coordinates (centred) into the camera frame.
+struct SolidBox {
+  Eigen::Isometry3d T_camera_box = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d half_m = Eigen::Vector3d::Zero();
+};
+
+/// One finger: its links (base to tip) and its tip sphere's centre.
+struct FingerSolid {
+  std::string name;             ///< thumb, index, middle, ring; pad_1, pad_2
+  std::vector<Capsule> links;   ///< the links, base first (the tip sphere excluded)
+  Eigen::Vector3d tip = Eigen::Vector3d::Zero();
+};
+
+struct HandSolid {
+  SolidBox palm;
+  std::vector<FingerSolid> fingers;
+  double tip_radius_m = 0;  ///< radius of every tip sphere (pads: half their width)
+};
+
+/// The hand at palm pose T_camera_palm with its fingers pre-shaped for the
+/// tip-centre opening `opening_m` (Allegro: the calibration's joints for that
+/// opening, clamped to its 0.041-0.202 m range; parallel: pads that far apart
+/// between their surfaces, closing along Z_H).
+HandSolid hand_solid(const Eigen::Isometry3d& T_camera_palm, double opening_m, const HandSettings& hand);
+
+/// The Allegro's tip centres in the palm frame (right hand) at the pre-shape
+/// for `opening_m`: thumb, index, middle, ring.
+std::array<Eigen::Vector3d, 4> allegro_tips(double opening_m);
+
+/// The lowest object the hand closes on without its tips meeting the table:
+/// twice the tip radius (the tips close at half the object's height), pads
+/// twice hand.link_radius_m.
+double min_object_height_m(const HandSettings& hand);
+
+/// Tip-centre opening at the pre-shape: the closing opening plus
+/// hand.preshape_clearance_m on each side, at most the hand's widest
+/// (Allegro: the calibration's 0.202 m; parallel: grasp max amplitude).
+double preshape_opening_m(double closing_opening_m, const HandSettings& hand, double max_amplitude_m);
+
+}  // namespace geograsp

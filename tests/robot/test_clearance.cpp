@@ -1,0 +1,116 @@
+// The hand against the observed scene (lib/robot/clearance.cpp): the grid's
+// answers against a plain loop, and a hand that meets a neighbour, the table
+// or its own object where it should.
+#include <catch2/catch.hpp>
+#include <climits>
+#include <random>
+
+#include "robot/clearance.hpp"
+#include "robot/hand_pose.hpp"
+
+using namespace geograsp;
+using Eigen::Isometry3d;
+using Eigen::Vector3d;
+
+namespace {
+
+// The lowest owner other than `self` of a point within `inside`, by a plain loop.
+template <class Inside>
+int brute(const std::vector<Vec3>& pts, const std::vector<int>& owners, int self, Inside inside) {
+  int best = INT_MAX;
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (owners[i] != self && inside(pts[i].cast<double>())) best = std::min(best, owners[i]);
+  return best == INT_MAX ? Collision::kNone : best;
+}
+
+double segment_distance(const Vector3d& p, const Vector3d& a, const Vector3d& b) {
+  const Vector3d ab = b - a;
+  const double t = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+  return (p - (a + t * ab)).norm();
+}
+
+// A box of points (its faces every 4 mm), owned by `owner`.
+void add_box(std::vector<Vec3>& pts, std::vector<int>& owners, const Vector3d& lo, const Vector3d& hi, int owner) {
+  for (double x = lo.x(); x <= hi.x() + 1e-9; x += 0.004)
+    for (double y = lo.y(); y <= hi.y() + 1e-9; y += 0.004)
+      for (double z = lo.z(); z <= hi.z() + 1e-9; z += 0.004) {
+        const bool face = x - lo.x() < 0.004 || hi.x() - x < 0.004 || y - lo.y() < 0.004 || hi.y() - y < 0.004 ||
+                          z - lo.z() < 0.004 || hi.z() - z < 0.004;
+        if (face) pts.emplace_back(float(x), float(y), float(z)), owners.push_back(owner);
+      }
+}
+
+}  // namespace
+
+TEST_CASE("clearance: the grid finds what a plain loop over the points finds", "[clearance]") {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-0.15f, 0.15f);
+  std::vector<Vec3> pts;
+  std::vector<int> owners;
+  for (int i = 0; i < 4000; ++i) pts.emplace_back(u(rng), u(rng), 0.8f + u(rng)), owners.push_back(int(rng() % 5) - 2);
+  const SceneObstacles scene(pts, owners, std::nullopt);
+  int hits = 0;
+  for (int k = 0; k < 200; ++k) {
+    const Vector3d a(u(rng), u(rng), 0.8 + u(rng)), b = a + Vector3d(u(rng), u(rng), u(rng)) * 0.2;
+    const double r = 0.002 + 0.01 * (k % 4);
+    const int self = k % 3;
+    const int want = brute(pts, owners, self, [&](const Vector3d& p) { return segment_distance(p, a, b) <= r + 0.003; });
+    CHECK(scene.capsule({a, b, r}, 0.003, self) == want);
+    SolidBox box;
+    box.T_camera_box = Isometry3d(Eigen::AngleAxisd(0.1 * k, Vector3d(1, 2, 3).normalized()));
+    box.T_camera_box.translation() = a;
+    box.half_m = Vector3d(0.01, 0.03, 0.02) * (1 + k % 3);
+    const int want_box = brute(pts, owners, self, [&](const Vector3d& p) {
+      const Vector3d q = box.T_camera_box.inverse() * p;
+      return (q.cwiseAbs() - box.half_m).maxCoeff() <= 0.003;
+    });
+    CHECK(scene.box(box, 0.003, self) == want_box);
+    hits += want != Collision::kNone;
+  }
+  CHECK(hits > 20);   // the cases include hits
+  CHECK(hits < 180);  // and misses
+}
+
+TEST_CASE("clearance: a hand meets a neighbour, the table and its own object where they are", "[clearance]") {
+  // A 6 cm box standing on a table (camera frame, table normal towards the camera -y), grasped across x
+  // half way up.
+  const Plane table{Vec3(0, -1, 0), 0.05f};  // the table at y = 0.05, points above it have y < 0.05
+  std::vector<Vec3> pts;
+  std::vector<int> owners;
+  add_box(pts, owners, {-0.03, -0.07, 0.77}, {0.03, 0.05, 0.83}, 0);
+  const std::array<Vec3, 2> contacts = {Vec3(-0.03f, -0.01f, 0.8f), Vec3(0.03f, -0.01f, 0.8f)};
+  const Settings s;
+  const HandPose h = hand_pose(contacts, Vec3(0, -1, 0), table.normal, s.hand, s.grasp.max_amplitude_m);
+  const Approach approach{s.hand.pregrasp_distance_m, 0.01, h.opening_m, h.closing_opening_m, 0.004};
+  {
+    const SceneObstacles scene(pts, owners, table);
+    CHECK_FALSE(first_collision(scene, h.T_camera_palm, approach, s.hand, 0));
+    // Not with fingers that open no wider than the box: they start inside it.
+    Approach tight = approach;
+    tight.preshape_opening_m = tight.closing_opening_m - 0.02;
+    const Collision c = first_collision(scene, h.T_camera_palm, tight, s.hand, 0);
+    CHECK(c.with == 0);
+  }
+  // A neighbour 5 mm beside the box on the thumb's side: the thumb's tip has no room.
+  std::vector<Vec3> with_neighbour = pts;
+  std::vector<int> neighbour_owners = owners;
+  add_box(with_neighbour, neighbour_owners, {-0.09, -0.07, 0.77}, {-0.035, 0.05, 0.83}, 1);
+  {
+    const SceneObstacles scene(with_neighbour, neighbour_owners, table);
+    const Collision c = first_collision(scene, h.T_camera_palm, approach, s.hand, 0);
+    REQUIRE(c);
+    CHECK(c.with == 1);
+    // The same neighbour 10 cm away is no obstacle.
+    std::vector<Vec3> far = with_neighbour;
+    for (std::size_t i = 0; i < far.size(); ++i)
+      if (neighbour_owners[i] == 1) far[i].x() -= 0.1f;
+    CHECK_FALSE(first_collision(SceneObstacles(far, neighbour_owners, table), h.T_camera_palm, approach, s.hand, 0));
+  }
+  // A table 2 cm below the contacts: the fingertips (12 mm) fit above it, the palm's edge does not.
+  {
+    const Plane high{Vec3(0, -1, 0), 0.01f};  // at y = 0.01
+    const Collision c = first_collision(SceneObstacles(pts, owners, high), h.T_camera_palm, approach, s.hand, 0);
+    REQUIRE(c);
+    CHECK(c.with == Collision::kTable);
+  }
+}
