@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# Regenerates the bundled object set (data/samples/objects, data/samples/scenes)
+# Regenerates the bundled object set (data/samples/objects, data/samples/scenes, data/samples/clutter)
 # with geograsp-synth. Deterministic: the same files, byte for byte.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 [ -x build/bin/geograsp-synth ] || ./scripts/setup.sh runtime
-rm -rf data/samples/objects data/samples/scenes
+rm -rf data/samples/objects data/samples/scenes data/samples/clutter
 ./build/bin/geograsp-synth objects data/samples/objects --meshes data/samples/meshes
 ./build/bin/geograsp-synth scenes data/samples/scenes --meshes data/samples/meshes
+./build/bin/geograsp-synth clutter data/samples/clutter --count 40 --seed 1 --meshes data/samples/meshes

@@ -56,18 +56,28 @@ Hit leave(const std::vector<P2>& hull, const P2& d, float window) {
 
 // The mean position along v of the points of `cut` within `radius` (in the plane) of each contact,
 // averaged over the contacts that have any (0 when neither has).
-double support_shift(const std::vector<Vec3>& pts, const std::vector<std::uint32_t>& cut, const Vec3& centre,
-                     const Vec3& v, const std::array<Vec3, 2>& contacts, double radius) {
+// The cutting cloud's points relative to the centre: along v, and in the plane (once for all the lines).
+struct Support {
+  std::vector<float> along;
+  std::vector<Vec3> in_plane;
+  Support(const std::vector<Vec3>& pts, const std::vector<std::uint32_t>& cut, const Vec3& centre, const Vec3& v) {
+    along.reserve(cut.size()), in_plane.reserve(cut.size());
+    for (std::uint32_t i : cut) {
+      const Vec3 q = pts[i] - centre;
+      along.push_back(q.dot(v));
+      in_plane.push_back(q - along.back() * v);
+    }
+  }
+};
+
+double support_shift(const Support& support, const Vec3& centre, const std::array<Vec3, 2>& contacts, double radius) {
   double sum[2] = {0, 0};
   std::size_t count[2] = {0, 0};
   const float r2 = float(radius * radius);
-  for (std::uint32_t i : cut) {
-    const Vec3 q = pts[i] - centre;
-    const float along = q.dot(v);
-    const Vec3 in_plane = q - along * v;
+  const Vec3 c[2] = {contacts[0] - centre, contacts[1] - centre};
+  for (std::size_t i = 0; i < support.along.size(); ++i)
     for (std::size_t k = 0; k < 2; ++k)
-      if ((in_plane - (contacts[k] - centre)).squaredNorm() < r2) sum[k] += double(along), ++count[k];
-  }
+      if ((support.in_plane[i] - c[k]).squaredNorm() < r2) sum[k] += double(support.along[i]), ++count[k];
   double shift = 0;
   int carried = 0;
   for (std::size_t k = 0; k < 2; ++k)
@@ -148,6 +158,7 @@ std::vector<CentreLine> centre_lines(const std::vector<Vec3>& pts, const std::ve
   // Lowest cost first; of equal costs the earlier direction (the paper's first).
   std::stable_sort(lines.begin(), lines.end(), [](const CentreLine& a, const CentreLine& b) { return a.cost < b.cost; });
   if (lines.size() > std::size_t(std::max<std::int64_t>(1, s.keep))) lines.resize(std::size_t(std::max<std::int64_t>(1, s.keep)));
+  const Support support = s.support_radius_m > 0 && !lines.empty() ? Support(pts, cut, centre, v) : Support({}, {}, centre, v);
   for (CentreLine& best : lines) {
     if (s.support_radius_m <= 0) break;
     // The fingertips close where the surface they touch is: the line moves along the axis to the mean
@@ -155,7 +166,7 @@ std::vector<CentreLine> centre_lines(const std::vector<Vec3>& pts, const std::ve
     // of a contact; a contact carried only by dropped points counts 0). A step inside the slab (a neck
     // above a shoulder) otherwise puts the line beside the surface, and a tip closing there meets the
     // step's edge.
-    const double shift = support_shift(pts, cut, centre, v, best.contacts, s.support_radius_m);
+    const double shift = support_shift(support, centre, best.contacts, s.support_radius_m);
     const Vec3 move = float(shift) * v;
     const double tilt = table ? std::abs(double(table->normal.dot(best.direction))) : 0.0;
     const Vec3 middle = 0.5f * (best.contacts[0] + best.contacts[1]) + move;

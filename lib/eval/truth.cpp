@@ -319,7 +319,7 @@ SceneCollision scene_collision(const std::vector<TrueObject>& objects, std::size
     for (std::size_t k = 0; k < objects.size(); ++k)
       if (box_meets(objects[k], box, h.palm.half_m)) return object_hit(palm_part, k);
     for (const FingerSolid& f : h.fingers) {
-      std::vector<Capsule> parts = f.links;
+      std::vector<Capsule> parts(f.links.begin(), f.links.end());
       parts.push_back({f.tip, f.tip, h.tip_radius_m});
       for (const Capsule& local : parts) {
         const Capsule c{move * local.a, move * local.b, local.radius_m};

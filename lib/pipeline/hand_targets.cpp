@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <set>
+#include <unordered_set>
 #include <sstream>
 
 #include "kernels/parallel.hpp"
@@ -16,16 +17,25 @@ namespace geograsp::detail {
 namespace {
 
 // The scene the hands must clear: every point above the table with its object
-// (or none), and each object's mirrored hidden side.
+// (or none), and each object's mirrored hidden side; of each object's points in
+// a voxel of 3 mm only the first (a sensor's 1-2 mm spacing adds nothing the
+// margin of 4 mm does not cover, and the tests scan a third of the points).
 SceneObstacles obstacles(const SceneResult& out, const std::vector<std::uint32_t>& above) {
+  constexpr float kVoxel = 0.003f;
   std::vector<Vec3> points;
   std::vector<int> owners;
-  for (std::uint32_t i : above) {
-    points.push_back(out.points_camera[i]);
-    owners.push_back(out.labels[i] >= 2 ? int(out.labels[i] - 2) : Collision::kUnsegmented);
-  }
+  std::unordered_set<std::uint64_t> seen;
+  auto add = [&](const Vec3& p, int owner) {
+    if (!p.allFinite()) return;
+    // 17 bits a coordinate (393 m at 3 mm, wrapping beyond), 13 for the owner; more objects are kept whole.
+    const auto cell = [](float v) { return std::uint64_t(std::int64_t(std::floor(v / kVoxel))) & 0x1ffffu; };
+    const std::uint64_t tag = std::uint64_t(owner + 3);
+    const std::uint64_t key = (cell(p.x()) << 47) | (cell(p.y()) << 30) | (cell(p.z()) << 13) | tag;
+    if (tag >= (1u << 13) || seen.insert(key).second) points.push_back(p), owners.push_back(owner);
+  };
+  for (std::uint32_t i : above) add(out.points_camera[i], out.labels[i] >= 2 ? int(out.labels[i] - 2) : Collision::kUnsegmented);
   for (const ObjectResult& o : out.objects)
-    for (const Vec3& p : o.hidden_points) points.push_back(p), owners.push_back(o.id);
+    for (const Vec3& p : o.hidden_points) add(p, o.id);
   return SceneObstacles(points, owners, out.table.found ? std::optional<Plane>(out.table.plane) : std::nullopt);
 }
 
@@ -67,28 +77,25 @@ void hand_and_arm_targets(SceneResult& out, const Settings& s, const std::vector
   const IkOptions ik{s.arm.rest_rad, s.arm.psi_step_rad, s.arm.margin_weight};
   const bool thumb_choice = s.grasp.method == "completed" && out.table.found;
 
-  // One grasp as a hand: the thumb on either contact (ours, completed: the
-  // higher palm first); with grasp.clearance, then the same turned about the
-  // contact line by 45, -45, 90, -90 ... 180 degrees (another approach side).
-  auto options_of = [&](const Grasp& g, const Vec3& axis) {
+  // One grasp as a hand at one roll about the contact line (0, 45, -45, 90 ...
+  // degrees; grasp.clearance tries all 8, the paper's hand pose first): the
+  // thumb on either contact (ours, completed: the higher palm first).
+  const int rolls = clearance ? 8 : 1;
+  auto options_at = [&](const Grasp& g, const Vec3& axis, int r) {
     std::vector<Option> options;
-    const int rolls = clearance ? 8 : 1;
-    for (int r = 0; r < rolls; ++r) {
-      const double roll = (r % 2 == 1 ? 1.0 : -1.0) * double((r + 1) / 2) * M_PI / 4;
-      Option first{g, true};
-      first.grasp.hand = hand_pose(g.contacts, axis, out.table_normal, s.hand, s.grasp.max_amplitude_m, roll);
-      options.push_back(first);
-      if (!thumb_choice) continue;
-      Option swapped{g, true};
-      std::swap(swapped.grasp.contacts[0], swapped.grasp.contacts[1]);
-      std::swap(swapped.grasp.normals[0], swapped.grasp.normals[1]);
-      std::swap(swapped.grasp.curvatures[0], swapped.grasp.curvatures[1]);
-      swapped.grasp.hand =
-          hand_pose(swapped.grasp.contacts, axis, out.table_normal, s.hand, s.grasp.max_amplitude_m, roll);
-      const bool higher = palm_height_m(*swapped.grasp.hand, out.table.plane, s.hand) >
-                          palm_height_m(*first.grasp.hand, out.table.plane, s.hand) + 1e-6;
-      options.insert(higher ? options.end() - 1 : options.end(), swapped);
-    }
+    const double roll = (r % 2 == 1 ? 1.0 : -1.0) * double((r + 1) / 2) * M_PI / 4;
+    Option first{g, true};
+    first.grasp.hand = hand_pose(g.contacts, axis, out.table_normal, s.hand, s.grasp.max_amplitude_m, roll);
+    options.push_back(first);
+    if (!thumb_choice) return options;
+    Option swapped{g, true};
+    std::swap(swapped.grasp.contacts[0], swapped.grasp.contacts[1]);
+    std::swap(swapped.grasp.normals[0], swapped.grasp.normals[1]);
+    std::swap(swapped.grasp.curvatures[0], swapped.grasp.curvatures[1]);
+    swapped.grasp.hand = hand_pose(swapped.grasp.contacts, axis, out.table_normal, s.hand, s.grasp.max_amplitude_m, roll);
+    const bool higher = palm_height_m(*swapped.grasp.hand, out.table.plane, s.hand) >
+                        palm_height_m(*first.grasp.hand, out.table.plane, s.hand) + 1e-6;
+    options.insert(higher ? options.begin() : options.end(), swapped);
     return options;
   };
   auto plan = [&](Option& o) {
@@ -110,15 +117,16 @@ void hand_and_arm_targets(SceneResult& out, const Settings& s, const std::vector
     for (const Grasp& g : o.grasps) {
       if (kept.size() >= top_k) break;
       ++tried;
-      std::vector<Option> options = options_of(g, o.axis.axis);
       if (!clearance) {  // the paper's: the first side, planned as it is
-        plan(options.front());
-        kept.push_back(std::move(options.front().grasp));
+        Option option = options_at(g, o.axis.axis, 0).front();
+        plan(option);
+        kept.push_back(std::move(option.grasp));
         continue;
       }
       // The first side whose hand clears the scene and that the arm reaches; else the first that clears.
       std::optional<Option> chosen;
-      for (Option& option : options) {
+      for (int r = 0; r < rolls && !(chosen && chosen->reachable); ++r)
+      for (Option& option : options_at(g, o.axis.axis, r)) {
         const HandPose& h = *option.grasp.hand;
         const Approach approach{s.hand.pregrasp_distance_m, s.grasp.clearance_step_m, h.opening_m,
                                 h.closing_opening_m, s.grasp.clearance_margin_m};

@@ -11,16 +11,18 @@ void pick_order(SceneResult& out, const Settings& s) {
   const std::size_t n = out.objects.size();
   // What rests on what: overlapping shadows, one lifted above the other's bottom.
   if (out.table.found && n > 1) {
-    std::vector<std::vector<Eigen::Vector2f>> shadow(n);
+    std::vector<std::vector<Eigen::Vector2f>> shadow(n);  // made when a pair needs it
     std::vector<double> lowest(n, std::numeric_limits<double>::infinity());
-    for (std::size_t k = 0; k < n; ++k) {
-      shadow[k] = table_shadow(out.points_camera, out.objects[k].indices, out.table.plane);
+    for (std::size_t k = 0; k < n; ++k)
       for (std::uint32_t i : out.objects[k].indices)
         lowest[k] = std::min(lowest[k], double(out.table.plane.signed_distance(out.points_camera[i])));
-    }
+    auto shadow_of = [&](std::size_t k) -> const std::vector<Eigen::Vector2f>& {
+      if (shadow[k].empty()) shadow[k] = table_shadow(out.points_camera, out.objects[k].indices, out.table.plane);
+      return shadow[k];
+    };
     for (std::size_t a = 0; a < n; ++a)
       for (std::size_t b = 0; b < n; ++b)
-        if (a != b && lowest[a] >= lowest[b] + s.cluster.join_lift_m && shadows_overlap(shadow[a], shadow[b]))
+        if (a != b && lowest[a] >= lowest[b] + s.cluster.join_lift_m && shadows_overlap(shadow_of(a), shadow_of(b)))
           out.objects[a].rests_on.push_back(int(b));
   }
 

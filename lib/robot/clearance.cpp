@@ -33,73 +33,100 @@ SceneObstacles::SceneObstacles(const std::vector<Vec3>& points, const std::vecto
                                const std::optional<Plane>& table, float cell_m)
     : inv_cell_(1.0f / cell_m), table_(table) {
   // The finite points, sorted by cell (then by input order: the same grid on every run).
-  std::vector<std::uint32_t> order;
-  std::vector<std::uint64_t> keys(points.size());
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> order;
+  order.reserve(points.size());
   for (std::uint32_t i = 0; i < points.size(); ++i) {
     const Vec3& p = points[i];
     if (!p.allFinite()) continue;
-    keys[i] = pack(cell_index(p.x(), inv_cell_), cell_index(p.y(), inv_cell_), cell_index(p.z(), inv_cell_));
-    order.push_back(i);
+    order.emplace_back(pack(cell_index(p.x(), inv_cell_), cell_index(p.y(), inv_cell_), cell_index(p.z(), inv_cell_)),
+                       i);
   }
-  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return keys[a] < keys[b]; });
+  std::sort(order.begin(), order.end());
+  std::size_t first = 0;  // of the current cell
   x_.reserve(order.size()), y_.reserve(order.size()), z_.reserve(order.size()), owner_.reserve(order.size());
   for (std::size_t k = 0; k < order.size(); ++k) {
-    const std::uint32_t i = order[k];
-    if (k == 0 || keys[i] != keys[order[k - 1]]) cells_[keys[i]] = {std::uint32_t(k), std::uint32_t(k)};
-    cells_[keys[i]].end = std::uint32_t(k + 1);
+    const std::uint32_t i = order[k].second;
+    if (k == 0 || order[k].first != order[k - 1].first) {
+      if (k > 0) cells_.push_back({order[k - 1].first, {std::uint32_t(first), std::uint32_t(k)}});
+      first = k;
+    }
     x_.push_back(points[i].x()), y_.push_back(points[i].y()), z_.push_back(points[i].z());
     owner_.push_back(owners[i]);
   }
+  if (!order.empty()) cells_.push_back({order.back().first, {std::uint32_t(first), std::uint32_t(order.size())}});
 }
 
-template <class Inside>
-int SceneObstacles::scan(const Vector3f& lo, const Vector3f& hi, int self, bool only_self, Inside inside) const {
-  int found = INT_MAX;
+template <class Excess>
+int SceneObstacles::scan(const Vector3f& lo, const Vector3f& hi, float grown, float plain, float reach, int self,
+                         bool with_self, Excess excess) const {
+  bool self_hit = false;
+  auto scan_cell = [&](const Range& r) {
+    // Branch-free over the cell's points: the compiler vectorizes the test and the minimum.
+    int found = INT_MAX;
+    bool own = false;
+    for (std::uint32_t i = r.begin; i < r.end; ++i) {
+      const int o = owner_[i];
+      const float e = excess(x_[i], y_[i], z_[i]);
+      const bool other = (e <= grown) & (o != self);
+      found = other && o < found ? o : found;
+      own = own | ((e <= plain) & (o == self));
+    }
+    self_hit = self_hit || (with_self && own);
+    return found;
+  };
   const std::int64_t x0 = cell_index(lo.x(), inv_cell_), x1 = cell_index(hi.x(), inv_cell_);
   const std::int64_t y0 = cell_index(lo.y(), inv_cell_), y1 = cell_index(hi.y(), inv_cell_);
   const std::int64_t z0 = cell_index(lo.z(), inv_cell_), z1 = cell_index(hi.z(), inv_cell_);
-  if ((x1 - x0 + 1) * (y1 - y0 + 1) * (z1 - z0 + 1) > 4096) return Collision::kNone;  // not a hand's size
-  for (std::int64_t cx = x0; cx <= x1; ++cx)
-    for (std::int64_t cy = y0; cy <= y1; ++cy)
-      for (std::int64_t cz = z0; cz <= z1; ++cz) {
-        const auto it = cells_.find(pack(cx, cy, cz));
-        if (it == cells_.end()) continue;
-        // Branch-free over the cell's points: the compiler vectorizes the test and the minimum.
-        for (std::uint32_t i = it->second.begin; i < it->second.end; ++i) {
-          const int o = owner_[i];
-          const bool counts = only_self ? o == self : o != self;
-          const bool hit = inside(x_[i], y_[i], z_[i]) & counts;
-          found = hit && o < found ? o : found;
+  if ((x1 - x0 + 1) * (y1 - y0 + 1) * (z1 - z0 + 1) > std::int64_t(cells_.size())) {
+    // Larger than the scene: every cell (in the grid's order), the first that holds another's point decides.
+    for (const auto& [key, range] : cells_)
+      if (const int found = scan_cell(range); found != INT_MAX) return found;
+  } else {
+    // Column by column: the cells of (x, y) from z0 to z1 lie in a run of the sorted cells (z the lowest bits).
+    const float size = 1.0f / inv_cell_;
+    for (std::int64_t cx = x0; cx <= x1; ++cx)
+      for (std::int64_t cy = y0; cy <= y1; ++cy) {
+        const std::uint64_t first = pack(cx, cy, z0), last = pack(cx, cy, z1);
+        auto it = std::lower_bound(cells_.begin(), cells_.end(), first,
+                                   [](const std::pair<std::uint64_t, Range>& c, std::uint64_t key) { return c.first < key; });
+        for (; it != cells_.end() && it->first <= last; ++it) {
+          // A cell whose centre lies farther than `reach` (in the excess's units) holds no point that counts.
+          const std::int64_t cz = z0 + std::int64_t(it->first - first);
+          if (excess((float(cx) + 0.5f) * size, (float(cy) + 0.5f) * size, (float(cz) + 0.5f) * size) > reach) continue;
+          if (const int found = scan_cell(it->second); found != INT_MAX) return found;
         }
       }
-  return found == INT_MAX ? Collision::kNone : found;
+  }
+  return self_hit ? self : Collision::kNone;
 }
 
-int SceneObstacles::capsule(const Capsule& c, double margin_m, int self, bool only_self) const {
-  const float r = float(c.radius_m + margin_m), r2 = r * r;
+int SceneObstacles::capsule(const Capsule& c, double margin_m, int self, bool with_self) const {
+  const float r = float(c.radius_m + margin_m), r0 = float(c.radius_m);
   const Vector3f a = c.a.cast<float>(), ab = (c.b - c.a).cast<float>();
   const float len2 = ab.squaredNorm(), inv_len2 = len2 > 0 ? 1.0f / len2 : 0.0f;
   const Vector3f lo = a.cwiseMin(a + ab) - Vector3f::Constant(r), hi = a.cwiseMax(a + ab) + Vector3f::Constant(r);
-  return scan(lo, hi, self, only_self, [&](float x, float y, float z) {
+  const float reach = r + 0.8661f / inv_cell_;  // the grown capsule, and half a cell's diagonal
+  return scan(lo, hi, r * r, r0 * r0, reach * reach, self, with_self, [&](float x, float y, float z) {
     const float px = x - a.x(), py = y - a.y(), pz = z - a.z();
     float t = (px * ab.x() + py * ab.y() + pz * ab.z()) * inv_len2;
     t = std::min(1.0f, std::max(0.0f, t));
     const float dx = px - t * ab.x(), dy = py - t * ab.y(), dz = pz - t * ab.z();
-    return dx * dx + dy * dy + dz * dz <= r2;
+    return dx * dx + dy * dy + dz * dz;  // squared distance to the segment
   });
 }
 
-int SceneObstacles::box(const SolidBox& b, double margin_m, int self, bool only_self) const {
+int SceneObstacles::box(const SolidBox& b, double margin_m, int self, bool with_self) const {
   const Eigen::Matrix3f R = b.T_camera_box.linear().cast<float>();
   const Vector3f c = b.T_camera_box.translation().cast<float>();
-  const Vector3f h = (b.half_m.array() + margin_m).matrix().cast<float>();
-  const Vector3f extent = R.cwiseAbs() * h;
-  return scan(c - extent, c + extent, self, only_self, [&](float x, float y, float z) {
+  const Vector3f h = b.half_m.cast<float>();
+  const Vector3f extent = R.cwiseAbs() * (h.array() + float(margin_m)).matrix();
+  return scan(c - extent, c + extent, float(margin_m), 0.0f, float(margin_m) + 0.8661f / inv_cell_, self, with_self,
+              [&](float x, float y, float z) {
     const float px = x - c.x(), py = y - c.y(), pz = z - c.z();
     const float u = R(0, 0) * px + R(1, 0) * py + R(2, 0) * pz;
     const float v = R(0, 1) * px + R(1, 1) * py + R(2, 1) * pz;
     const float w = R(0, 2) * px + R(1, 2) * py + R(2, 2) * pz;
-    return (std::abs(u) <= h.x()) & (std::abs(v) <= h.y()) & (std::abs(w) <= h.z());
+    return std::max(std::max(std::abs(u) - h.x(), std::abs(v) - h.y()), std::abs(w) - h.z());  // beyond the faces
   });
 }
 
@@ -122,55 +149,55 @@ int SceneObstacles::below_table(const SolidBox& b) const {
 Collision first_collision(const SceneObstacles& scene, const Isometry3d& T_camera_palm, const Approach& a,
                           const HandSettings& hand, int self) {
   const HandSolid at_grasp = hand_solid(T_camera_palm, a.preshape_opening_m, hand);
-  auto solid_hit = [&](const HandSolid& h, const Isometry3d& move, const char* palm_part,
-                       const char* finger_part) -> Collision {
-    SolidBox palm = h.palm;
-    palm.T_camera_box = move * palm.T_camera_box;
-    int with = scene.below_table(palm);
-    if (with == Collision::kNone) with = scene.box(palm, a.margin_m, self);
-    if (with == Collision::kNone) with = scene.box(palm, 0.0, self, true);  // nor into the grasped object
-    if (with != Collision::kNone) return {with, palm_part};
-    for (const FingerSolid& f : h.fingers) {
-      std::vector<Capsule> parts = f.links;
-      parts.push_back({f.tip, f.tip, h.tip_radius_m});
-      for (const Capsule& local : parts) {
-        const Capsule c = transformed(move, local);
-        with = scene.below_table(c);
-        if (with == Collision::kNone) with = scene.capsule(c, a.margin_m, self);
-        // The fingers at the pre-shape stand outside the grasped object too.
-        if (with == Collision::kNone) with = scene.capsule(c, 0.0, self, true);
-        if (with != Collision::kNone) return {with, finger_part};
+  // The fingers at the pre-shape, moved by `move`: below the table, another's point within the margin, or a
+  // point of the grasped object inside them (they start outside it).
+  auto fingers_hit = [&](const Isometry3d& move, const char* part) -> Collision {
+    for (const FingerSolid& f : at_grasp.fingers) {
+      for (std::size_t k = 0; k <= f.links.size(); ++k) {
+        const Capsule c = transformed(move, k < f.links.size() ? f.links[k] : Capsule{f.tip, f.tip, at_grasp.tip_radius_m});
+        int with = scene.below_table(c);
+        if (with == Collision::kNone) with = scene.capsule(c, a.margin_m, self, true);
+        if (with != Collision::kNone) return {with, part};
       }
     }
     return {};
   };
-  if (Collision c = solid_hit(at_grasp, Isometry3d::Identity(), "palm", "finger")) return c;
+  auto palm_hit = [&](const SolidBox& palm, const char* part) -> Collision {
+    int with = scene.below_table(palm);
+    if (with == Collision::kNone) with = scene.box(palm, a.margin_m, self, true);  // nor into the grasped object
+    return {with, with == Collision::kNone ? "" : part};
+  };
+  if (Collision c = palm_hit(at_grasp.palm, "palm")) return c;
+  if (Collision c = fingers_hit(Isometry3d::Identity(), "finger")) return c;
 
   // Each tip along its closing path, the pre-shape's opening down to the touch (the grasped object excluded: the
   // tips are meant to meet it).
   constexpr int kPathSteps = 4;
-  std::vector<HandSolid> path;
+  std::vector<Vector3d> from;
+  for (const FingerSolid& f : at_grasp.fingers) from.push_back(f.tip);
   for (int k = 1; k <= kPathSteps; ++k) {
     const double w = a.preshape_opening_m + (a.closing_opening_m - a.preshape_opening_m) * k / kPathSteps;
-    path.push_back(hand_solid(T_camera_palm, w, hand));
-  }
-  for (std::size_t f = 0; f < at_grasp.fingers.size(); ++f) {
-    Vector3d from = at_grasp.fingers[f].tip;
-    for (const HandSolid& h : path) {
-      const Capsule swept{from, h.fingers[f].tip, h.tip_radius_m};
+    const HandSolid h = hand_solid(T_camera_palm, w, hand);
+    for (std::size_t f = 0; f < h.fingers.size(); ++f) {
+      const Capsule swept{from[f], h.fingers[f].tip, h.tip_radius_m};
       int with = scene.below_table(swept);
-      if (with == Collision::kNone) with = scene.capsule(swept, a.margin_m, self);
+      if (with == Collision::kNone) with = scene.capsule(swept, a.margin_m, self, false);
       if (with != Collision::kNone) return {with, "tip path"};
-      from = h.fingers[f].tip;
+      from[f] = h.fingers[f].tip;
     }
   }
 
-  // The approach: the hand at the pre-shape, moved back along X_H to the pre-grasp.
+  // The approach back along X_H to the pre-grasp: the palm box as the box it sweeps (it moves along its own
+  // x), then the fingers at the pre-shape at poses every step_m.
+  SolidBox swept = at_grasp.palm;
+  swept.half_m.x() += 0.5 * a.pregrasp_distance_m;
+  swept.T_camera_box = swept.T_camera_box * Eigen::Translation3d(-0.5 * a.pregrasp_distance_m, 0, 0);
+  if (Collision c = palm_hit(swept, "approach")) return c;
   const Vector3d back = -T_camera_palm.linear().col(0);
   const int steps = int(std::ceil(a.pregrasp_distance_m / std::max(a.step_m, 1e-3)));
   for (int k = 1; k <= steps; ++k) {
     const Isometry3d move(Eigen::Translation3d(back * (a.pregrasp_distance_m * k / steps)));
-    if (Collision c = solid_hit(at_grasp, move, "approach", "approach")) return c;
+    if (Collision c = fingers_hit(move, "approach")) return c;
   }
   return {};
 }

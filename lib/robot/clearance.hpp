@@ -1,6 +1,6 @@
 // Ours: does the hand clear the scene? The observed scene as obstacles (every
 // point above the table with the object it belongs to, the neighbours'
-// mirrored hidden sides, and the table plane), in a hashed grid, tested
+// mirrored hidden sides, and the table plane), in a grid of 2 cm cells, tested
 // against the hand's solid (hand_model.hpp): the palm box and the finger
 // capsules at the grasp, each tip along its closing path, and all of it at
 // poses along the approach from the pre-grasp. GPD rejects every candidate
@@ -11,7 +11,6 @@
 #include <cstdint>
 #include <optional>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include "geograsp/result.hpp"
@@ -35,12 +34,12 @@ class SceneObstacles {
   SceneObstacles(const std::vector<Vec3>& points, const std::vector<int>& owners, const std::optional<Plane>& table,
                  float cell_m = 0.02f);
 
-  /// The lowest owner other than `self` (kUnsegmented counts) of a point
-  /// within the capsule grown by `margin_m`; kNone when none is. With
-  /// `only_self`, the other way round: whether a point of `self` is there
-  /// (self, or kNone).
-  int capsule(const Capsule& c, double margin_m, int self, bool only_self = false) const;
-  int box(const SolidBox& b, double margin_m, int self, bool only_self = false) const;
+  /// What the capsule (box) meets: another's point (an object's id, or
+  /// kUnsegmented) within margin_m of it, the lowest such owner in the first
+  /// cell that holds one; else, with `with_self`, `self` when a point of self
+  /// lies inside it; else kNone.
+  int capsule(const Capsule& c, double margin_m, int self, bool with_self) const;
+  int box(const SolidBox& b, double margin_m, int self, bool with_self) const;
   /// Below the table plane (kTable), or kNone; no table: kNone.
   int below_table(const Capsule& c) const;
   int below_table(const SolidBox& b) const;
@@ -53,9 +52,13 @@ class SceneObstacles {
   std::optional<Plane> table_;
   std::vector<float> x_, y_, z_;  // the points, cell by cell
   std::vector<int> owner_;
-  std::unordered_map<std::uint64_t, Range> cells_;
-  template <class Inside>
-  int scan(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, int self, bool only_self, Inside inside) const;
+  std::vector<std::pair<std::uint64_t, Range>> cells_;  // occupied cells by packed (x, y, z), ascending
+  /// excess(x, y, z): how far a point lies outside the solid (capsule: squared
+  /// distance to its segment); another's point counts at most `grown`, self's at
+  /// most `plain`; a cell whose centre's excess passes `reach` is skipped.
+  template <class Excess>
+  int scan(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, float grown, float plain, float reach, int self,
+           bool with_self, Excess excess) const;
 };
 
 /// How a hand approaches and closes: the pre-grasp's distance back along X_H,
@@ -72,7 +75,8 @@ struct Approach {
 /// pre-shape, the tips along their closing paths, then the hand at the
 /// pre-shape at poses back along X_H to the pre-grasp. The fingers at the
 /// pre-shape, and the palm, must also clear `self`'s own points (with: self).
-/// Tests are ordered cheap and likely first.
+/// Tests are ordered cheap and likely first; the approach's palm is the box it
+/// sweeps, its fingers poses every step_m.
 Collision first_collision(const SceneObstacles& scene, const Eigen::Isometry3d& T_camera_palm, const Approach& approach,
                           const HandSettings& hand, int self);
 

@@ -99,8 +99,11 @@ HandSolid hand_solid(const Isometry3d& T_camera_palm, double opening_m, const Ha
     const Vector3d centre = T_camera_palm * Vector3d(s.tool_offset_m, 0, 0);
     const Vector3d Z = T_camera_palm.linear().col(2), X = T_camera_palm.linear().col(0);
     for (int k = 0; k < 2; ++k) {
-      const Vector3d tip = centre + (k == 0 ? -1.0 : 1.0) * (0.5 * opening_m + r) * Z;
-      h.fingers.push_back({k == 0 ? "pad_1" : "pad_2", {{tip - s.tool_offset_m * X, tip, r}}, tip});
+      FingerSolid pad;
+      pad.name = k == 0 ? "pad_1" : "pad_2";
+      pad.tip = centre + (k == 0 ? -1.0 : 1.0) * (0.5 * opening_m + r) * Z;
+      pad.links.push_back({pad.tip - s.tool_offset_m * X, pad.tip, r});
+      h.fingers.push_back(pad);
     }
     return h;
   }
@@ -121,7 +124,7 @@ HandSolid hand_solid(const Isometry3d& T_camera_palm, double opening_m, const Ha
       finger.links.push_back({place(c.joints[j]), place(c.joints[j + 1]), s.link_radius_m});
     finger.links.push_back({place(c.joints.back()), place(c.tip), s.link_radius_m});
     finger.tip = place(c.tip);
-    h.fingers.push_back(std::move(finger));
+    h.fingers.push_back(finger);
   }
   return h;
 }

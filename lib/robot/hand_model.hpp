@@ -34,16 +34,33 @@ struct SolidBox {
   Eigen::Vector3d half_m = Eigen::Vector3d::Zero();
 };
 
+/// A list of at most N, in place (the collision tests build many hands: no allocation).
+template <class T, std::size_t N>
+class Few {
+ public:
+  void push_back(const T& v) { items_.at(size_++) = v; }
+  std::size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+  const T& operator[](std::size_t i) const { return items_[i]; }
+  const T& back() const { return items_[size_ - 1]; }
+  const T* begin() const { return items_.data(); }
+  const T* end() const { return items_.data() + size_; }
+
+ private:
+  std::array<T, N> items_{};
+  std::size_t size_ = 0;
+};
+
 /// One finger: its links (base to tip) and its tip sphere's centre.
 struct FingerSolid {
-  std::string name;             ///< thumb, index, middle, ring; pad_1, pad_2
-  std::vector<Capsule> links;   ///< the links, base first (the tip sphere excluded)
+  const char* name = "";        ///< thumb, index, middle, ring; pad_1, pad_2
+  Few<Capsule, 4> links;        ///< the links, base first (the tip sphere excluded)
   Eigen::Vector3d tip = Eigen::Vector3d::Zero();
 };
 
 struct HandSolid {
   SolidBox palm;
-  std::vector<FingerSolid> fingers;
+  Few<FingerSolid, 4> fingers;
   double tip_radius_m = 0;  ///< radius of every tip sphere (pads: half their width)
 };
 

@@ -230,8 +230,10 @@ class Grasp:
 class SceneObject:
     """One segmented object: its input-point indices and points, its centroid,
     main axis and oriented box (center, axes as rows, size_m), its status and
-    message, and its grasps (best first)."""
-    __slots__ = ("id", "indices", "centroid", "axis", "obb", "status", "message", "grasps", "_cloud")
+    message, and its grasps (best first); height_m above the table, the objects it
+    rests_on, and (status "blocked") the objects blocked_by: in its hand's way."""
+    __slots__ = ("id", "indices", "centroid", "axis", "obb", "status", "message", "grasps", "height_m", "rests_on",
+                 "blocked_by", "_cloud")
 
     def __init__(self, d: dict, indices: np.ndarray, cloud: np.ndarray) -> None:
         self.id: int = d["id"]
@@ -242,6 +244,9 @@ class SceneObject:
         self.status: str = d["status"]
         self.message: str = d["message"]
         self.grasps: List[Grasp] = [_grasp(g) for g in d["grasps"]]
+        self.height_m: float = d["height_m"]
+        self.rests_on: List[int] = d["rests_on"]
+        self.blocked_by: List[int] = d["blocked_by"]
         self._cloud = cloud
 
     @property
@@ -317,6 +322,11 @@ class Result:
     @property
     def pick_order(self) -> List[int]:
         return self._document().get("pick_order", [])
+
+    @property
+    def not_picked(self) -> List[Dict[str, Any]]:
+        """The objects left out of pick_order: [{"id": k, "reason": "..."}]."""
+        return self._document().get("not_picked", [])
 
     @property
     def warnings(self) -> List[str]:

@@ -73,12 +73,16 @@ class SceneObject:
     status: str
     message: str
     grasps: List[Grasp]
+    height_m: float
+    rests_on: List[int]
+    blocked_by: List[int]
 
 class Result:
     objects: List[SceneObject]
     labels: npt.NDArray[np.uint32]      # shaped like the input's grid
     table: Dict[str, Any]
     pick_order: List[int]
+    not_picked: List[Dict[str, Any]]
     warnings: List[str]
     timings_ms: Dict[str, float]
     def to_dict(self) -> Dict[str, Any]: ...

@@ -74,8 +74,19 @@ def test_objects_and_grasps_are_the_documents_numbers(osd33_result):
             assert set(g.arm) == {"pregrasp", "grasp", "lift"}
     # The bowl is too wide for the Allegro; of the other 7, those without a grasp are blocked: no grasp's
     # hand clears their neighbours and the table (grasp.clearance).
-    blocked = sum(1 for o in osd33_result.objects if o.status == "blocked")
-    assert blocked > 0 and with_grasp + blocked == 7
+    blocked = [o for o in osd33_result.objects if o.status == "blocked"]
+    assert blocked and with_grasp + len(blocked) == 7
+    for o in blocked:
+        assert not o.grasps and o.id in osd33_result.pick_order
+        ids = {x.id for x in osd33_result.objects}
+        assert all(b in ids and b != o.id for b in o.blocked_by)
+        # picked after those in its way that are picked (the bowl in its way is not: too wide)
+        at = osd33_result.pick_order.index(o.id)
+        assert all(osd33_result.pick_order.index(b) < at for b in o.blocked_by
+                   if b in osd33_result.pick_order and osd33_result.objects[b].status != "blocked"
+                   and b not in o.rests_on)
+    assert {p["id"] for p in osd33_result.not_picked} | set(osd33_result.pick_order) == \
+        {o.id for o in osd33_result.objects}
     assert osd33_result.labels.shape == (480, 640)
     assert set(np.unique(osd33_result.labels)) == {0, 1} | {2 + o.id for o in osd33_result.objects}
 

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 #include <climits>
 #include <random>
+#include <set>
 
 #include "robot/clearance.hpp"
 #include "robot/hand_pose.hpp"
@@ -13,15 +14,6 @@ using Eigen::Isometry3d;
 using Eigen::Vector3d;
 
 namespace {
-
-// The lowest owner other than `self` of a point within `inside`, by a plain loop.
-template <class Inside>
-int brute(const std::vector<Vec3>& pts, const std::vector<int>& owners, int self, Inside inside) {
-  int best = INT_MAX;
-  for (std::size_t i = 0; i < pts.size(); ++i)
-    if (owners[i] != self && inside(pts[i].cast<double>())) best = std::min(best, owners[i]);
-  return best == INT_MAX ? Collision::kNone : best;
-}
 
 double segment_distance(const Vector3d& p, const Vector3d& a, const Vector3d& b) {
   const Vector3d ab = b - a;
@@ -49,23 +41,37 @@ TEST_CASE("clearance: the grid finds what a plain loop over the points finds", "
   std::vector<int> owners;
   for (int i = 0; i < 4000; ++i) pts.emplace_back(u(rng), u(rng), 0.8f + u(rng)), owners.push_back(int(rng() % 5) - 2);
   const SceneObstacles scene(pts, owners, std::nullopt);
+  // The owners other than self within the grown solid, and whether self lies within the solid itself.
+  auto expect = [&](int got, int self, bool with_self, auto excess, double grown, double plain) {
+    std::set<int> others;
+    bool own = false;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const double e = excess(pts[i].cast<double>());
+      if (owners[i] != self && e <= grown) others.insert(owners[i]);
+      own = own || (owners[i] == self && e <= plain);
+    }
+    if (!others.empty()) {
+      CHECK(others.count(got) == 1);  // one of them (the lowest of the first cell holding one)
+      return 1;
+    }
+    CHECK(got == (with_self && own ? self : Collision::kNone));
+    return 0;
+  };
   int hits = 0;
   for (int k = 0; k < 200; ++k) {
     const Vector3d a(u(rng), u(rng), 0.8 + u(rng)), b = a + Vector3d(u(rng), u(rng), u(rng)) * 0.2;
     const double r = 0.002 + 0.01 * (k % 4);
     const int self = k % 3;
-    const int want = brute(pts, owners, self, [&](const Vector3d& p) { return segment_distance(p, a, b) <= r + 0.003; });
-    CHECK(scene.capsule({a, b, r}, 0.003, self) == want);
+    const bool with_self = k % 2 == 0;
+    hits += expect(scene.capsule({a, b, r}, 0.003, self, with_self), self, with_self,
+                   [&](const Vector3d& p) { return segment_distance(p, a, b); }, r + 0.003, r);
     SolidBox box;
     box.T_camera_box = Isometry3d(Eigen::AngleAxisd(0.1 * k, Vector3d(1, 2, 3).normalized()));
     box.T_camera_box.translation() = a;
     box.half_m = Vector3d(0.01, 0.03, 0.02) * (1 + k % 3);
-    const int want_box = brute(pts, owners, self, [&](const Vector3d& p) {
-      const Vector3d q = box.T_camera_box.inverse() * p;
-      return (q.cwiseAbs() - box.half_m).maxCoeff() <= 0.003;
-    });
-    CHECK(scene.box(box, 0.003, self) == want_box);
-    hits += want != Collision::kNone;
+    expect(scene.box(box, 0.003, self, with_self), self, with_self,
+           [&](const Vector3d& p) { return ((box.T_camera_box.inverse() * p).cwiseAbs() - box.half_m).maxCoeff(); },
+           0.003, 0.0);
   }
   CHECK(hits > 20);   // the cases include hits
   CHECK(hits < 180);  // and misses

@@ -43,17 +43,20 @@ TEST_CASE("synth: regenerating the bundled set gives byte-identical files", "[sy
 TEST_CASE("synth: the clutter set's first scenes regenerate byte for byte, its objects apart", "[synth][clutter]") {
   test::TempDir tmp;
   fs::create_directory_symlink(test::source_path("data/samples/meshes"), tmp.file("meshes"));
-  const std::string cmd = std::string(GEOGRASP_SYNTH) + " clutter " + tmp.file("clutter") + " --count 2 --meshes " +
-                          tmp.file("meshes") + " > /dev/null";
+  // Under the sanitizers (ten times slower) the first scene only, and two seeds' placements.
+  const bool quick = GEOGRASP_SYNTH_EVERY > 1;
+  const std::string cmd = std::string(GEOGRASP_SYNTH) + " clutter " + tmp.file("clutter") + " --count " +
+                          (quick ? "1" : "2") + " --meshes " + tmp.file("meshes") + " > /dev/null";
   REQUIRE(std::system(cmd.c_str()) == 0);
   for (const char* name : {"clutter_000.pcd", "clutter_000.truth.json", "clutter_001.pcd", "clutter_001.truth.json"}) {
+    if (quick && std::string(name).find("001") != std::string::npos) continue;
     INFO(name);
     CHECK(test::read_bytes(test::source_path(std::string("data/samples/clutter/") + name)) ==
           test::read_bytes(tmp.file(std::string("clutter/") + name)));
   }
   // The placement: 3-6 objects, none overlapping another.
   const std::vector<ObjectModel> cat = catalogue(test::source_path("data/samples/meshes"));
-  for (std::uint64_t seed = 1; seed < 6; ++seed) {
+  for (std::uint64_t seed = 1; seed < (quick ? 3u : 6u); ++seed) {
     const std::vector<Placed> placed = clutter_scene(cat, seed);
     CHECK(placed.size() >= 3);
     CHECK(placed.size() <= 6);

@@ -116,7 +116,7 @@ struct GraspSettings {
   bool clearance = true;                  ///< keep the best grasp whose hand clears the observed scene
   double clearance_margin_m = 0.004;      ///< ... the hand grown by this against the scene's points
   std::int64_t clearance_candidates = 32; ///< ... trying at most this many grasps per object, best first
-  double clearance_step_m = 0.01;         ///< ... with the hand tested every this far along the approach
+  double clearance_step_m = 0.01;         ///< ... with the fingers tested every this far along the approach
 };
 
 /// Hand pose (paper, "Estimation of hand pose"). A profile (hand.profile) sets
@@ -422,9 +422,11 @@ void for_each_param(S& s, F&& f) {
                    "slices this thick, each the convex hull of the shadow of everything above it.",
               0.001, 0.1});
   f("grasp.clearance", s.grasp.clearance,
-    ParamSpec{"", "Keep each object's best grasp whose hand (palm box, finger links, tips along their closing paths, "
+    ParamSpec{"", "Keep each object's best grasps whose hand (palm box, finger links, tips along their closing paths, "
                   "and all of it along the approach from the pre-grasp) clears the observed scene: the other "
-                  "objects' points, their mirrored hidden sides (completed) and the table; none: status blocked."});
+                  "objects' points, their mirrored hidden sides (completed) and the table, the object's own points "
+                  "for the palm and the fingers at the pre-shape; none: status blocked. Objects lower than the hand "
+                  "closes on: too_flat. Off: the paper's (each object's best grasp, its hand unchecked)."});
   f("grasp.clearance_margin_m", s.grasp.clearance_margin_m,
     ParamSpec{"m", "The hand is grown by this against the scene's points (sensor noise, a point's spacing).", 0,
               0.05});
@@ -432,7 +434,9 @@ void for_each_param(S& s, F&& f) {
     ParamSpec{"", "Grasps tried per object, best first (completed: lines through the centre; paper: ranked pairs).",
               1, 1000});
   f("grasp.clearance_step_m", s.grasp.clearance_step_m,
-    ParamSpec{"m", "The hand is tested at poses this far apart from the pre-grasp to the grasp.", 0.001, 0.1});
+    ParamSpec{"m", "The fingers are tested at poses this far apart from the grasp back to the pre-grasp (the palm as "
+                   "the box it sweeps).",
+              0.001, 0.1});
   f("grasp.original_filters", s.grasp.original_filters,
     ParamSpec{"",
               "Apply the original implementation's filters, which the paper does not describe: candidates no "
@@ -477,9 +481,9 @@ void for_each_param(S& s, F&& f) {
   f("hand.palm_box_size_m", s.hand.palm_box_size_m,
     ParamSpec{"m", "Size of the palm's collision box along X_H, Y_H, Z_H (Allegro: 0.0408 x 0.113 x 0.095).", 0, 1});
   f("hand.preshape_clearance_m", s.hand.preshape_clearance_m,
-    ParamSpec{"m", "At the pre-shape (and on the approach) each fingertip stands this far outside its contact; the "
-                   "pre-shape's joints are those of the wider opening, the palm stays where closing to the contacts "
-                   "needs it.",
+    ParamSpec{"m", "At the pre-shape (and on the approach) each fingertip stands this far outside its contact (at most "
+                   "the hand's widest: the Allegro's calibration ends at 0.202 m between tip centres); the palm is "
+                   "placed so that the pre-shape's tips lie on the contact line, symmetric about the contacts.",
               0, 0.1});
   f("hand.link_radius_m", s.hand.link_radius_m,
     ParamSpec{"m", "The fingers' links as capsules of this radius in the collision tests (Allegro: its URDF's links "
