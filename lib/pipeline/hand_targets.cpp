@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <set>
-#include <unordered_set>
 #include <sstream>
 
 #include "kernels/parallel.hpp"
@@ -17,25 +16,20 @@ namespace geograsp::detail {
 namespace {
 
 // The scene the hands must clear: every point above the table with its object
-// (or none), and each object's mirrored hidden side; of each object's points in
-// a voxel of 3 mm only the first (a sensor's 1-2 mm spacing adds nothing the
-// margin of 4 mm does not cover, and the tests scan a third of the points).
-SceneObstacles obstacles(const SceneResult& out, const std::vector<std::uint32_t>& above) {
-  constexpr float kVoxel = 0.003f;
+// (or none), and each object's mirrored hidden side. An organized cloud's every
+// other row and column (3 mm apart at 1 m; the 4 mm margin covers the others),
+// and so every fourth mirrored point: the tests scan a quarter of the points.
+SceneObstacles obstacles(const SceneResult& out, const std::vector<std::uint32_t>& above, std::uint32_t width) {
   std::vector<Vec3> points;
   std::vector<int> owners;
-  std::unordered_set<std::uint64_t> seen;
-  auto add = [&](const Vec3& p, int owner) {
-    if (!p.allFinite()) return;
-    // 17 bits a coordinate (393 m at 3 mm, wrapping beyond), 13 for the owner; more objects are kept whole.
-    const auto cell = [](float v) { return std::uint64_t(std::int64_t(std::floor(v / kVoxel))) & 0x1ffffu; };
-    const std::uint64_t tag = std::uint64_t(owner + 3);
-    const std::uint64_t key = (cell(p.x()) << 47) | (cell(p.y()) << 30) | (cell(p.z()) << 13) | tag;
-    if (tag >= (1u << 13) || seen.insert(key).second) points.push_back(p), owners.push_back(owner);
-  };
-  for (std::uint32_t i : above) add(out.points_camera[i], out.labels[i] >= 2 ? int(out.labels[i] - 2) : Collision::kUnsegmented);
+  for (std::uint32_t i : above) {
+    if (width > 0 && ((i % width) % 2 != 0 || (i / width) % 2 != 0)) continue;
+    points.push_back(out.points_camera[i]);
+    owners.push_back(out.labels[i] >= 2 ? int(out.labels[i] - 2) : Collision::kUnsegmented);
+  }
   for (const ObjectResult& o : out.objects)
-    for (const Vec3& p : o.hidden_points) add(p, o.id);
+    for (std::size_t k = 0; k < o.hidden_points.size(); k += width > 0 ? 4 : 1)
+      points.push_back(o.hidden_points[k]), owners.push_back(o.id);
   return SceneObstacles(points, owners, out.table.found ? std::optional<Plane>(out.table.plane) : std::nullopt);
 }
 
@@ -62,7 +56,8 @@ std::string blocked_message(const ObjectResult& o, std::size_t tried, bool itsel
 
 }  // namespace
 
-void hand_and_arm_targets(SceneResult& out, const Settings& s, const std::vector<std::uint32_t>& above) {
+void hand_and_arm_targets(SceneResult& out, const Settings& s, const std::vector<std::uint32_t>& above,
+                          std::uint32_t width) {
   const std::size_t top_k = std::size_t(s.grasp.top_k);
   if (!s.hand.enabled) {
     for (ObjectResult& o : out.objects)
@@ -70,7 +65,7 @@ void hand_and_arm_targets(SceneResult& out, const Settings& s, const std::vector
     return;
   }
   const bool clearance = s.grasp.clearance;
-  const SceneObstacles scene = clearance ? obstacles(out, above) : SceneObstacles({}, {}, std::nullopt);
+  const SceneObstacles scene = clearance ? obstacles(out, above, width) : SceneObstacles({}, {}, std::nullopt);
   const ArmModel arm = ArmModel::from(s.arm);
   const Eigen::Isometry3d T_base_camera = to_isometry(s.arm.T_base_camera);
   const Eigen::Isometry3d T_palm_flange = to_isometry(s.hand.T_flange_palm).inverse();

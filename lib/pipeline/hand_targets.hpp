@@ -14,7 +14,9 @@
 namespace geograsp::detail {
 
 /// `above`: the points above the table (indices into result.points_camera),
-/// the scene the hands must clear besides the table and the objects' hidden sides.
-void hand_and_arm_targets(SceneResult& result, const Settings& settings, const std::vector<std::uint32_t>& above);
+/// the scene the hands must clear besides the table and the objects' hidden
+/// sides; `width`: an organized cloud's (its every other row and column is enough), else 0.
+void hand_and_arm_targets(SceneResult& result, const Settings& settings, const std::vector<std::uint32_t>& above,
+                          std::uint32_t width);
 
 }  // namespace geograsp::detail

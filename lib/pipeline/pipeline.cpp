@@ -432,7 +432,7 @@ SceneResult compute_grasps(const PointsView& cloud, const CameraFrame& frame, co
   // 10. Hand pose (paper, "Estimation of hand pose") and arm targets; ours: the best grasps whose hand
   // clears the scene. Then the paper's clear-the-table order, nearest first, and ours around it.
   t = Clock::now();
-  detail::hand_and_arm_targets(out, s, above);
+  detail::hand_and_arm_targets(out, s, above, cloud.organized() ? cloud.width : 0);
   detail::pick_order(out, s);
   out.times.targets_ms = ms_since(t);
   if (out.objects.empty() && !cropped.empty()) out.warnings.push_back("no object found above the table");
