@@ -7,7 +7,7 @@
 // (../shared/reference/robots.md), right-handed and mirrored in y for the left
 // hand; the pre-shape joints of the aurobot calibration for a tip-centre
 // opening w. With them the forward kinematics reproduces the calibration's
-// grasp centre c(w) and opening w to 0.2 mm (tests/robot/test_hand.cpp),
+// grasp centre c(w) and opening w to 0.5 mm (tests/robot/test_hand.cpp),
 // so the solid and the palm pose agree. Parallel grippers: each pad a sphere
 // of hand.link_radius_m behind its contact, its finger a capsule from there
 // back along X_H to the palm frame.

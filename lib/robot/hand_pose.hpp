@@ -23,6 +23,9 @@ namespace geograsp {
 /// grasp centre, n the table normal (towards the camera).
 /// The pre-shape opens hand.preshape_clearance_m beyond each contact, at most
 /// `max_opening_m` (parallel grippers: grasp.max_amplitude_m) or the Allegro's widest.
+/// The Allegro's frame then turns (8-28 degrees, about Y_H mostly) so that its
+/// pre-shape's tips (hand_model.hpp) lie on the contact line, symmetric about
+/// the contacts: its Z_H leans from q1 -> q2 by that much.
 /// Ours: `roll_rad` turns the hand about the contact line (Z_H) from that X_H,
 /// so that it approaches from another side (pi: from the far side).
 HandPose hand_pose(const std::array<Vec3, 2>& contacts, const Vec3& axis, const Vec3& table_normal,
