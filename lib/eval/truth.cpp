@@ -312,10 +312,8 @@ SceneCollision scene_collision(const std::vector<TrueObject>& objects, std::size
   auto solid_hit = [&](const HandSolid& h, const Isometry3d& move, const char* palm_part,
                        const char* finger_part) -> SceneCollision {
     const Isometry3d box = move * h.palm.T_camera_box;
-    for (int k = 0; k < 8; ++k) {
-      const Vector3d corner(k & 1 ? 1 : -1, k & 2 ? 1 : -1, k & 4 ? 1 : -1);
-      if (table.height(box * h.palm.half_m.cwiseProduct(corner)) < table_clearance_m) return table_hit(palm_part);
-    }
+    for (const Vector3d& corner : corners(SolidBox{box, h.palm.half_m}))
+      if (table.height(corner) < table_clearance_m) return table_hit(palm_part);
     for (std::size_t k = 0; k < objects.size(); ++k)
       if (box_meets(objects[k], box, h.palm.half_m)) return object_hit(palm_part, k);
     for (const FingerSolid& f : h.fingers) {
@@ -334,20 +332,11 @@ SceneCollision scene_collision(const std::vector<TrueObject>& objects, std::size
   const HandSolid at_grasp = hand_solid(pose.T_camera_palm, pose.opening_m, hand);
   if (SceneCollision c = solid_hit(at_grasp, Isometry3d::Identity(), "palm", "finger"); c.hit) return c;
   // The tips along their closing paths (the target excluded: they are meant to meet it).
-  constexpr int kPathSteps = 8;
-  std::vector<Vector3d> from;
-  for (const FingerSolid& f : at_grasp.fingers) from.push_back(f.tip);
-  for (int step = 1; step <= kPathSteps; ++step) {
-    const double w = pose.opening_m + (pose.closing_opening_m - pose.opening_m) * step / kPathSteps;
-    const HandSolid h = hand_solid(pose.T_camera_palm, w, hand);
-    for (std::size_t f = 0; f < h.fingers.size(); ++f) {
-      const Capsule swept{from[f], h.fingers[f].tip, h.tip_radius_m};
-      if (std::min(table.height(swept.a), table.height(swept.b)) - swept.radius_m < table_clearance_m)
-        return table_hit("tip path");
-      for (std::size_t k = 0; k < objects.size(); ++k)
-        if (k != target && capsule_meets(objects[k], swept)) return object_hit("tip path", k);
-      from[f] = h.fingers[f].tip;
-    }
+  for (const Capsule& swept : tip_paths(pose.T_camera_palm, pose.opening_m, pose.closing_opening_m, hand, 8)) {
+    if (std::min(table.height(swept.a), table.height(swept.b)) - swept.radius_m < table_clearance_m)
+      return table_hit("tip path");
+    for (std::size_t k = 0; k < objects.size(); ++k)
+      if (k != target && capsule_meets(objects[k], swept)) return object_hit("tip path", k);
   }
   // The approach, every 5 mm from the grasp back to the pre-grasp.
   const Vector3d X = pose.T_camera_palm.linear().col(0);

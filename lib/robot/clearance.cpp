@@ -138,11 +138,8 @@ int SceneObstacles::below_table(const Capsule& c) const {
 
 int SceneObstacles::below_table(const SolidBox& b) const {
   if (!table_) return Collision::kNone;
-  for (int k = 0; k < 8; ++k) {
-    const Vector3d corner(k & 1 ? 1 : -1, k & 2 ? 1 : -1, k & 4 ? 1 : -1);
-    if (table_->signed_distance((b.T_camera_box * b.half_m.cwiseProduct(corner)).cast<float>()) < 0)
-      return Collision::kTable;
-  }
+  for (const Vector3d& corner : corners(b))
+    if (table_->signed_distance(corner.cast<float>()) < 0) return Collision::kTable;
   return Collision::kNone;
 }
 
@@ -172,19 +169,10 @@ Collision first_collision(const SceneObstacles& scene, const Isometry3d& T_camer
 
   // Each tip along its closing path, the pre-shape's opening down to the touch (the grasped object excluded: the
   // tips are meant to meet it).
-  constexpr int kPathSteps = 4;
-  std::vector<Vector3d> from;
-  for (const FingerSolid& f : at_grasp.fingers) from.push_back(f.tip);
-  for (int k = 1; k <= kPathSteps; ++k) {
-    const double w = a.preshape_opening_m + (a.closing_opening_m - a.preshape_opening_m) * k / kPathSteps;
-    const HandSolid h = hand_solid(T_camera_palm, w, hand);
-    for (std::size_t f = 0; f < h.fingers.size(); ++f) {
-      const Capsule swept{from[f], h.fingers[f].tip, h.tip_radius_m};
-      int with = scene.below_table(swept);
-      if (with == Collision::kNone) with = scene.capsule(swept, a.margin_m, self, false);
-      if (with != Collision::kNone) return {with, "tip path"};
-      from[f] = h.fingers[f].tip;
-    }
+  for (const Capsule& swept : tip_paths(T_camera_palm, a.preshape_opening_m, a.closing_opening_m, hand, 4)) {
+    int with = scene.below_table(swept);
+    if (with == Collision::kNone) with = scene.capsule(swept, a.margin_m, self, false);
+    if (with != Collision::kNone) return {with, "tip path"};
   }
 
   // The approach back along X_H to the pre-grasp: the palm box as the box it sweeps (it moves along its own

@@ -78,6 +78,30 @@ std::array<Vector3d, 4> allegro_tips(double opening_m) {
   return {c[0].tip, c[1].tip, c[2].tip, c[3].tip};
 }
 
+std::array<Vector3d, 8> corners(const SolidBox& b) {
+  std::array<Vector3d, 8> out;
+  for (int k = 0; k < 8; ++k)
+    out[std::size_t(k)] = b.T_camera_box * b.half_m.cwiseProduct(Vector3d(k & 1 ? 1 : -1, k & 2 ? 1 : -1, k & 4 ? 1 : -1));
+  return out;
+}
+
+std::vector<Capsule> tip_paths(const Isometry3d& T_camera_palm, double preshape_opening_m, double closing_opening_m,
+                               const HandSettings& hand, int steps) {
+  const HandSolid start = hand_solid(T_camera_palm, preshape_opening_m, hand);
+  std::vector<Vector3d> from;
+  for (const FingerSolid& f : start.fingers) from.push_back(f.tip);
+  std::vector<Capsule> out;
+  for (int k = 1; k <= steps; ++k) {
+    const double w = preshape_opening_m + (closing_opening_m - preshape_opening_m) * k / steps;
+    const HandSolid h = hand_solid(T_camera_palm, w, hand);
+    for (std::size_t f = 0; f < h.fingers.size(); ++f) {
+      out.push_back({from[f], h.fingers[f].tip, h.tip_radius_m});
+      from[f] = h.fingers[f].tip;
+    }
+  }
+  return out;
+}
+
 double min_object_height_m(const HandSettings& hand) {
   return 2 * (hand.kind == "allegro" ? hand.tip_radius_m : hand.link_radius_m);
 }

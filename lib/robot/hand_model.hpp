@@ -70,6 +70,15 @@ struct HandSolid {
 /// between their surfaces, closing along Z_H).
 HandSolid hand_solid(const Eigen::Isometry3d& T_camera_palm, double opening_m, const HandSettings& hand);
 
+/// The box's corners (camera frame).
+std::array<Eigen::Vector3d, 8> corners(const SolidBox& box);
+
+/// Each tip's closing path from the pre-shape's opening down to the closing
+/// one, with the palm at T_camera_palm, as capsules of the tip's radius between
+/// `steps` + 1 openings evenly apart: step by step, finger by finger.
+std::vector<Capsule> tip_paths(const Eigen::Isometry3d& T_camera_palm, double preshape_opening_m,
+                               double closing_opening_m, const HandSettings& hand, int steps);
+
 /// The Allegro's tip centres in the palm frame (right hand) at the pre-shape
 /// for `opening_m`: thumb, index, middle, ring.
 std::array<Eigen::Vector3d, 4> allegro_tips(double opening_m);
