@@ -68,6 +68,8 @@ add_library(geograsp_io
   io/io_ply.cpp
   io/config.cpp
   io/json_output.cpp
+  io/pointcloud2.cpp
+  io/rosbag.cpp
 )
 geograsp_part(geograsp_io)
 target_link_libraries(geograsp_io PUBLIC geograsp_core nlohmann_json::nlohmann_json PRIVATE liblzf::liblzf)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer harnesses (clang, AddressSanitizer + UBSan) in build-fuzz/
 # and runs each for SECONDS (default 600) on a copy of tests/fuzz/corpus/TARGET.
-#   scripts/fuzz.sh [SECONDS] [TARGET...]     targets: pcd ply config reference grasp lzf truth manifest
+#   scripts/fuzz.sh [SECONDS] [TARGET...]     targets: pcd ply config reference grasp lzf truth manifest pointcloud2 rosbag
 # Inputs that crash, hang (> 10 s) or break a promise of the target are saved in
 # build-fuzz/findings/TARGET/; add each to tests/fuzz/regressions/TARGET/ once fixed.
 set -euo pipefail
@@ -9,7 +9,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 seconds=${1:-600}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=(pcd ply config reference grasp lzf truth manifest)
+[ ${#targets[@]} -eq 0 ] && targets=(pcd ply config reference grasp lzf truth manifest pointcloud2 rosbag)
 command -v clang++ >/dev/null || { echo "fuzz: needs clang++ (apt-get install clang libclang-rt-dev)" >&2; exit 1; }
 build="$root/build-fuzz"
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \

@@ -25,6 +25,7 @@ add_executable(geograsp_tests
   io/test_output_paths.cpp
   io/test_fuzz_corpus.cpp
   io/test_pcl_adapter.cpp
+  io/test_rosbag.cpp
   eval/test_truth.cpp
   eval/test_batch.cpp
   eval/test_compare.cpp

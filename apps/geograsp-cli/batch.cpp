@@ -37,6 +37,7 @@ struct BatchOptions {
   std::vector<std::string> inputs;
   SettingsOptions settings;
   std::string output, summary, shard, reference, report;
+  geograsp::BagSelection bags;
   int jobs = 1;
   bool resume = false, quiet = false, verbose = false;
 };
@@ -172,7 +173,7 @@ int run_batch(const BatchOptions& opt) {
       throw geograsp::ConfigError("truth.file: batch scores each cloud against the truth file beside it; use "
                                   "--truth auto (not one file, \"" + settings.truth.file + "\")");
     if (!opt.shard.empty()) shard = geograsp::parse_shard(opt.shard);
-    inputs = geograsp::expand_inputs(opt.inputs);
+    inputs = geograsp::expand_inputs(opt.inputs, opt.bags);
   } catch (const geograsp::Error& e) {
     spdlog::error("{}", e.what());
     return kExitInput;
@@ -207,13 +208,13 @@ int run_batch(const BatchOptions& opt) {
                       opt.output, r["config_id"].get<std::string>(), id);
         return kExitInput;
       }
-      if (r.contains("input") && r["input"].contains("path")) done_paths.insert(r["input"]["path"].get<std::string>());
+      if (r.contains("input") && r["input"].contains("path")) done_paths.insert(geograsp::record_key(r));
       summary.add(r);
     }
   }
   std::vector<std::size_t> todo;
   for (std::size_t i : mine)
-    if (!done_paths.count(inputs[i].path)) todo.push_back(i);
+    if (!done_paths.count(inputs[i].key())) todo.push_back(i);
 
   if (SignalGuard::raised()) {
     spdlog::error("interrupted before the first cloud; {} is unchanged", opt.output);
@@ -267,10 +268,29 @@ int run_batch(const BatchOptions& opt) {
       const bool want_reference = reference || !reference_error.empty();
       CloudOutputs outputs;
       outputs.thumbnail = pictured.count(todo[k]) > 0;
-      CloudRun run = run_cloud(in.path, settings, outputs, [&](const geograsp::SceneResult& r, json& doc) {
+      const auto extend = [&](const geograsp::SceneResult& r, json& doc) {
         if (reference) doc["reference"] = geograsp::compare_reference(r, *reference);
-      });
+      };
+      CloudRun run;
+      json bag_input;  // what a bag message's record says of it, also when it fails
+      if (!in.error.empty()) {  // the damage of a bag, after its messages
+        run.failed = true;
+        run.error = in.path + ": " + in.error;
+        run.doc = geograsp::error_json(in.path, in.error);
+      } else if (in.bag) {
+        const geograsp::BagMessage& m = *in.bag;
+        bag_input = {{"topic", m.topic}, {"message_index", m.index}, {"bag_time", {{"sec", m.stamp_sec}, {"nsec", m.stamp_nsec}}}};
+        run = run_cloud(in.path, settings, outputs, extend, [&] {
+          geograsp::BagCloud c = geograsp::read_bag_cloud(in.path, m, {settings.input.max_points});
+          bag_input["frame_id"] = c.frame_id;
+          bag_input["stamp"] = {{"sec", c.stamp_sec}, {"nsec", c.stamp_nsec}};
+          return std::move(c.loaded);
+        });
+      } else {
+        run = run_cloud(in.path, settings, outputs, extend);
+      }
       json& rec = run.doc;
+      for (auto it = bag_input.begin(); it != bag_input.end(); ++it) rec["input"][it.key()] = it.value();
       rec.erase("config");  // once, in the summary; config_id ties each record to it
       rec["config_id"] = id;
       rec["index"] = todo[k];
@@ -354,7 +374,7 @@ void setup_batch(CLI::App& app, int& status) {
   opt->jobs = int(std::max(1u, std::thread::hardware_concurrency()));
   CLI::App* batch = app.add_subcommand(
       "batch", "Score a dataset: one JSON line per cloud (written as each finishes), a summary, shards");
-  batch->add_option("INPUT", opt->inputs, "Clouds, directories (recursive *.pcd, *.ply) or manifests (.txt, .jsonl)")
+  batch->add_option("INPUT", opt->inputs, "Clouds, directories (recursive *.pcd, *.ply), manifests (.txt, .jsonl) or ROS 1 bags (with --topic)")
       ->required();
   batch->add_option("-o,--output", opt->output, "Results, one JSON record per input (JSON Lines)")->required();
   batch->add_option("--summary", opt->summary, "Write the summary (per object name and overall) here");
@@ -363,6 +383,10 @@ void setup_batch(CLI::App& app, int& status) {
                     "histograms, a thumbnail per cloud (the first render.report_thumbnails)");
   batch->add_option("-j,--jobs", opt->jobs, "Clouds processed in parallel (default: the number of cores)")
       ->check(CLI::Range(1, 1024));
+  batch->add_option("--topic", opt->bags.topic,
+                    "In ROS 1 bags among the inputs: the sensor_msgs/PointCloud2 topic to score, one record per message");
+  batch->add_option("--every", opt->bags.every, "In bags: score every N-th message of the topic, from its first")
+      ->check(CLI::Range(std::uint64_t(1), std::uint64_t(1) << 40));
   batch->add_flag("--resume", opt->resume, "Skip inputs already in the results file and append the rest");
   batch->add_option("--shard", opt->shard, "Process the K-th of N deterministic shares of the inputs (K/N, 1-based)");
   batch->add_option("--reference", opt->reference,

@@ -76,14 +76,15 @@ geograsp::Settings load_settings(const SettingsOptions& opt) {
 }
 
 CloudRun run_cloud(const std::string& path, const geograsp::Settings& settings, const CloudOutputs& outputs,
-                   const Extend& extend) {
+                   const Extend& extend, const Load& load) {
   CloudRun run;
   try {
     const auto t0 = std::chrono::steady_clock::now();
     // "-": the cloud comes down a pipe (standard input), with the same limits as a file.
     const geograsp::LoadedCloud loaded =
-        path == "-" ? geograsp::read_cloud_from(STDIN_FILENO, "-", {settings.input.max_points})
-                    : geograsp::read_cloud(path, {settings.input.max_points});
+        load          ? load()
+        : path == "-" ? geograsp::read_cloud_from(STDIN_FILENO, "-", {settings.input.max_points})
+                      : geograsp::read_cloud(path, {settings.input.max_points});
     const double load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     const geograsp::CameraFrame frame = geograsp::camera_frame(loaded, settings.input);
     const geograsp::SceneResult result = geograsp::compute_grasps(loaded.cloud, frame, settings);
@@ -105,7 +106,8 @@ CloudRun run_cloud(const std::string& path, const geograsp::Settings& settings, 
     if (extend) extend(result, run.doc);
     // Ground truth only when asked for: a stray file beside a cloud changes nothing.
     const std::string& asked = settings.truth.file;
-    std::string truth = asked == "auto" ? (path == "-" ? std::string() : geograsp::truth_path_for(path)) : asked;
+    std::string truth =
+        asked == "auto" ? (path == "-" || load ? std::string() : geograsp::truth_path_for(path)) : asked;
     std::error_code ec;
     if (asked == "auto" && !truth.empty() && !std::filesystem::exists(truth, ec)) truth.clear();
     if (!truth.empty()) {

@@ -55,9 +55,12 @@ struct CloudOutputs {
 /// Reads, computes and documents one cloud, and writes the `outputs`; never
 /// throws for a bad cloud. `extend`, when set, may add to the document from the
 /// scene result.
+/// `load`, when set, gives the cloud instead of reading the file at `path` (a
+/// bag's message); such a cloud has no truth file beside it.
 using Extend = std::function<void(const geograsp::SceneResult&, nlohmann::json&)>;
+using Load = std::function<geograsp::LoadedCloud()>;
 CloudRun run_cloud(const std::string& path, const geograsp::Settings& settings, const CloudOutputs& outputs = {},
-                   const Extend& extend = nullptr);
+                   const Extend& extend = nullptr, const Load& load = nullptr);
 
 /// The log level a subcommand's -v / -q ask for (info when neither).
 void set_verbosity(bool verbose, bool quiet);

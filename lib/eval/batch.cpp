@@ -43,7 +43,7 @@ void add_directory(const std::string& dir, std::vector<BatchInput>& out) {
     if (it->is_regular_file(ec) && is_cloud_file(it->path())) files.push_back(it->path().string());
   if (ec) throw InputError(dir, "cannot list the directory: " + ec.message());
   std::sort(files.begin(), files.end());
-  for (const std::string& f : files) out.push_back({f, object_name(f), std::nullopt});
+  for (const std::string& f : files) out.push_back({f, object_name(f), std::nullopt, std::nullopt, {}});
 }
 
 ContactPair pair_from_json(const json& j, const std::string& origin) {
@@ -78,7 +78,7 @@ void add_manifest(const std::string& manifest, std::vector<BatchInput>& out) {
     line = line.substr(first, line.find_last_not_of(" \t\r") - first + 1);
     if (!jsonl) {
       const std::string path = resolve(manifest, line);
-      out.push_back({path, object_name(path), std::nullopt});
+      out.push_back({path, object_name(path), std::nullopt, std::nullopt, {}});
       continue;
     }
     const json j = json::parse(line, nullptr, false);
@@ -106,9 +106,51 @@ double quantile(std::vector<double> v, double q) {  // linear between order stat
   return v[lo] + (pos - double(lo)) * (v[hi] - v[lo]);
 }
 
+std::string topics_of(const BagContents& bag) {
+  std::string list;
+  for (const auto& [topic, type] : bag.topics)
+    if (type == "sensor_msgs/PointCloud2") list += (list.empty() ? "" : ", ") + topic;
+  return list.empty() ? "none" : list;
+}
+
+void add_bag(const std::string& path, const BagSelection& bags, std::vector<BatchInput>& out) {
+  if (bags.topic.empty()) {
+    const BagContents all = scan_bag(path, "");
+    throw InputError(path, "a bag needs --topic; its PointCloud2 topics: " + topics_of(all));
+  }
+  BagContents bag = scan_bag(path, bags.topic, bags.every);
+  const auto type = bag.topics.find(bags.topic);
+  if (type == bag.topics.end() && bag.error.empty())
+    throw InputError(path, "no topic " + bags.topic + "; its PointCloud2 topics: " + topics_of(bag));
+  if (type != bag.topics.end() && type->second != "sensor_msgs/PointCloud2")
+    throw InputError(path, "topic " + bags.topic + " carries " + type->second + ", not sensor_msgs/PointCloud2");
+  const std::string name = object_name(path);
+  for (BagMessage& m : bag.messages) {
+    BatchInput in{path, name, std::nullopt, std::move(m), {}};
+    out.push_back(std::move(in));
+  }
+  if (!bag.error.empty()) {
+    BatchInput in{path, name, std::nullopt, std::nullopt, bag.error};
+    out.push_back(std::move(in));
+  }
+}
+
 }  // namespace
 
-std::vector<BatchInput> expand_inputs(const std::vector<std::string>& args) {
+std::string BatchInput::key() const {
+  return bag ? path + "\n" + bag->topic + "\n" + std::to_string(bag->index) : path;
+}
+
+std::string record_key(const json& record) {
+  const json& in = record.value("input", json::object());
+  const std::string path = in.value("path", std::string());
+  if (!in.contains("topic") || !in["topic"].is_string() || !in.contains("message_index") ||
+      !in["message_index"].is_number_integer() || in["message_index"].get<std::int64_t>() < 0)
+    return path;
+  return path + "\n" + in["topic"].get<std::string>() + "\n" + std::to_string(in["message_index"].get<std::uint64_t>());
+}
+
+std::vector<BatchInput> expand_inputs(const std::vector<std::string>& args, const BagSelection& bags) {
   std::vector<BatchInput> out;
   for (const std::string& a : args) {
     std::error_code ec;
@@ -118,8 +160,10 @@ std::vector<BatchInput> expand_inputs(const std::vector<std::string>& args) {
       add_directory(a, out);
     else if (has_suffix(a, ".txt") || has_suffix(a, ".jsonl"))
       add_manifest(a, out);
+    else if (is_bag_file(a))
+      add_bag(a, bags, out);
     else
-      out.push_back({a, object_name(a), std::nullopt});
+      out.push_back({a, object_name(a), std::nullopt, std::nullopt, {}});
   }
   return out;
 }

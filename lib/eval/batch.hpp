@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "geograsp/cloud.hpp"
+#include "geograsp/rosbag.hpp"
 
 namespace geograsp {
 
@@ -21,13 +22,29 @@ struct BatchInput {
   std::string path;
   std::string name;                    ///< the object name the summary groups by
   std::optional<ContactPair> reference;  ///< from a .jsonl manifest
+  std::optional<BagMessage> bag;       ///< one message of the bag at `path`
+  std::string error;                   ///< known to fail before it is read: where a bag is damaged
+  /// What --resume matches on: the path, and for a bag message its topic and index.
+  std::string key() const;
+};
+
+/// Which messages of a bag are clouds to score (batch --topic, --every).
+struct BagSelection {
+  std::string topic;
+  std::uint64_t every = 1;
 };
 
 /// Files (any name), directories (recursive, *.pcd and *.ply, sorted), and
 /// manifests (.txt: one path per line; .jsonl: {"path", "name", "reference"}
-/// per line; relative paths are relative to the manifest). Throws InputError
-/// for a path that does not exist or a manifest line that cannot be used.
-std::vector<BatchInput> expand_inputs(const std::vector<std::string>& args);
+/// per line; relative paths are relative to the manifest). A ROS 1 bag (by its
+/// first line, any name) gives one input per message on `bags.topic`, then,
+/// when it is damaged, one input carrying the error. Throws InputError for a
+/// path that does not exist, a manifest line that cannot be used, or a bag
+/// without a topic (or a topic it lacks: the message lists the bag's topics).
+std::vector<BatchInput> expand_inputs(const std::vector<std::string>& args, const BagSelection& bags = {});
+
+/// The key() of a batch record ("input": path, and topic and message_index for a bag message).
+std::string record_key(const nlohmann::json& record);
 
 /// The object name of a cloud: its folder's name, or the folder above when the
 /// folder is a timestamp or a number (dataset/bleach/1561629162/cloud.pcd is "bleach").

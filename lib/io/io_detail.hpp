@@ -11,11 +11,14 @@
 #include "geograsp/cloud.hpp"
 #include "geograsp/errors.hpp"
 #include "geograsp/io.hpp"
+#include "geograsp/rosbag.hpp"
 
 namespace geograsp::detail {
 
 LoadedCloud parse_pcd(std::string_view bytes, const std::string& name, const ReadLimits& limits);
 LoadedCloud parse_ply(std::string_view bytes, const std::string& name, const ReadLimits& limits);
+/// scan_bag on bytes in memory (the fuzz target); throws std::invalid_argument for no bag.
+BagContents scan_bag_bytes(std::string_view bytes, const std::string& topic, std::uint64_t every);
 
 /// Splits on spaces and tabs.
 inline std::vector<std::string_view> split_words(std::string_view line) {

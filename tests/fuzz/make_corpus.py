@@ -194,6 +194,33 @@ def main():
         b"".join(struct.pack("<3b", i, j, 0) for i in range(-10, 10) for j in range(-10, 10)))
     put("grasp", "two_points", bytes([0x41, 0x40]) + struct.pack("<6b", 0, 0, 0, 5, 0, 0))
 
+    ros_corpus()
+
+
+def pointcloud2_bytes(width, height, fields, point_step, data, bigendian=False, frame=b"camera"):
+    """A sensor_msgs/PointCloud2 in ROS 1's serialization (little-endian, uint32 lengths)."""
+    out = struct.pack("<III", 7, 100, 0) + struct.pack("<I", len(frame)) + frame
+    out += struct.pack("<III", height, width, len(fields))
+    for name, offset, datatype, count in fields:
+        out += struct.pack("<I", len(name)) + name + struct.pack("<IBI", offset, datatype, count)
+    out += struct.pack("<BII", int(bigendian), point_step, point_step * width)
+    return out + struct.pack("<I", len(data)) + data + b"\x00"
+
+
+def ros_corpus():
+    xyz = [(b"x", 0, 7, 1), (b"y", 4, 7, 1), (b"z", 8, 7, 1)]
+    pts = b"".join(struct.pack("<4f", 0.01 * k, -0.01 * k, 0.5, 0.0) for k in range(12))
+    put("pointcloud2", "padded_4x3", pointcloud2_bytes(4, 3, xyz, 16, pts))
+    f64 = b"".join(struct.pack("<ddd", 0.5, 0.01 * k, -0.01 * k) for k in range(5))
+    put("pointcloud2", "float64_zxy", pointcloud2_bytes(5, 1, [(b"z", 0, 8, 1), (b"x", 8, 8, 1), (b"y", 16, 8, 1)],
+                                                       24, f64))
+    put("pointcloud2", "bigendian", pointcloud2_bytes(2, 1, xyz, 12, struct.pack(">6f", 1, 2, 3, 4, 5, 6), True))
+    put("pointcloud2", "claims_huge", pointcloud2_bytes(0xFFFF, 0xFFFF, xyz, 16, pts))
+    # tests/io/data/three_clouds.bag (python3-rosbag) whole and cut inside its second chunk.
+    bag = open(os.path.join(root, "tests", "io", "data", "three_clouds.bag"), "rb").read()
+    put("rosbag", "three_clouds", bag)
+    put("rosbag", "three_clouds_cut", bag[:len(bag) // 2])
+
 
 if __name__ == "__main__":
     main()

@@ -17,6 +17,8 @@
 #include "geograsp/frames.hpp"
 #include "geograsp/json.hpp"
 #include "geograsp/pipeline.hpp"
+#include "geograsp/pointcloud2.hpp"
+#include "geograsp/rosbag.hpp"
 #include "synth/objects.hpp"
 #include "eval/truth.hpp"
 #include "io/io_detail.hpp"
@@ -361,7 +363,41 @@ void manifest(const std::uint8_t* data, std::size_t size) {
   }
 }
 
+// The node's and the bag reader's PointCloud2 conversion: the bytes as a ROS 1
+// serialized message; a message that decodes is read with a small point limit.
+void pointcloud2(const std::uint8_t* data, std::size_t size) {
+  try {
+    const geograsp::PointCloud2Message m = geograsp::decode_pointcloud2(data, size, "fuzz");
+    require(m.data >= data && m.data + m.data_size <= data + size, "data outside the message's bytes");
+    const geograsp::PointCloud2Points p = geograsp::read_points(m, "fuzz", {200'000});
+    require(p.view.size() == std::size_t(m.width) * m.height, "a point count other than width x height");
+    require(p.view.size() * 12 <= m.data_size || m.point_step < 12, "more points than the data holds");
+    double sum = 0;
+    for (std::size_t i = 0; i < p.view.size(); ++i) sum += double(p.view[i].x());  // every point is readable
+    (void)sum;
+  } catch (const geograsp::InputError& e) {
+    require(std::strlen(e.what()) > 0, "an error without a message");
+  }
+}
+
+// A bag in memory: scanned without its index, every listed message decoded.
+void rosbag(const std::uint8_t* data, std::size_t size) {
+  const std::string_view bytes(reinterpret_cast<const char*>(data), size);
+  geograsp::BagContents bag;
+  try {
+    bag = geograsp::detail::scan_bag_bytes(bytes, "/cloud", 1);
+  } catch (const std::invalid_argument&) {
+    return;  // no bag
+  }
+  for (const geograsp::BagMessage& m : bag.messages) {
+    require(m.offset <= size && m.size <= size - m.offset, "a message outside the file");
+    pointcloud2(data + m.offset, m.size);
+  }
+}
+
 Target target(const std::string& name) {
+  if (name == "pointcloud2") return &pointcloud2;
+  if (name == "rosbag") return &rosbag;
   if (name == "truth") return &truth;
   if (name == "manifest") return &manifest;
   if (name == "pcd") return &pcd;

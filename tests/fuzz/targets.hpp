@@ -31,6 +31,8 @@ void grasp(const std::uint8_t* data, std::size_t size);      ///< a small cloud 
 void lzf(const std::uint8_t* data, std::size_t size);        ///< our LZF decoder against liblzf's
 void truth(const std::uint8_t* data, std::size_t size);      ///< a truth file, scored against a fixed scene
 void manifest(const std::uint8_t* data, std::size_t size);   ///< a batch manifest (.txt or .jsonl)
+void pointcloud2(const std::uint8_t* data, std::size_t size);  ///< a serialized PointCloud2, decoded and read
+void rosbag(const std::uint8_t* data, std::size_t size);     ///< a ROS 1 bag, scanned, its messages decoded
 
 /// The promises a scene result and its JSON document keep whatever the input:
 /// every object with a status other than ok has a message; every number of a

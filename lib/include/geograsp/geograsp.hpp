@@ -20,4 +20,6 @@
 #include "geograsp/io.hpp"        // read_cloud, parse_cloud, read_cloud_from, write_output
 #include "geograsp/json.hpp"      // scene_json, json_text: the CLI's document (schema geograsp/1)
 #include "geograsp/pipeline.hpp"  // compute_grasps, SceneResult, ObjectResult, Grasp
+#include "geograsp/pointcloud2.hpp"  // PointCloud2Message, read_points: ROS clouds without ROS
+#include "geograsp/rosbag.hpp"  // scan_bag, read_bag_message: ROS 1 bags without ROS
 #include "geograsp/settings.hpp"  // Settings: every key of config/default.json
