@@ -21,6 +21,7 @@ option(GEOGRASP_INSTALL "Install rules for the library, its headers, CMake packa
 option(GEOGRASP_PYTHON "Build the Python module (pybind11, numpy; python/)" OFF)
 option(GEOGRASP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
+option(GEOGRASP_ROS "Build geograsp_node, the ROS 1 node (Debian's roscpp, sensor_msgs, tf2_ros, ...)" OFF)
 option(GEOGRASP_FUZZ "Build the libFuzzer harnesses in tests/fuzz (clang; implies the sanitizers)" OFF)
 
 if(GEOGRASP_SANITIZE OR GEOGRASP_FUZZ)
@@ -49,6 +50,9 @@ add_subdirectory(lib)
 if(GEOGRASP_BUILD_APPS OR GEOGRASP_BUILD_TESTS OR GEOGRASP_FUZZ)
   add_subdirectory(apps/geograsp-cli)
   add_subdirectory(apps/geograsp-synth)
+endif()
+if(GEOGRASP_ROS OR GEOGRASP_BUILD_TESTS)
+  add_subdirectory(apps/geograsp-ros)
 endif()
 if(GEOGRASP_INSTALL)
   include(cmake/install.cmake)

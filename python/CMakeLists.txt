@@ -70,5 +70,14 @@ if(GEOGRASP_BUILD_TESTS)
          "GEOGRASP_SANITIZED=1")
   endif()
   set_tests_properties(python_tests PROPERTIES ENVIRONMENT "${geograsp_py_env}" TIMEOUT 600)
+  if(GEOGRASP_ROS)
+    # The node under a roscore of its own (127.0.0.1, a free port), and bags written
+    # with rosbag: Debian's rospy and rosbag drive them, geograsp.read_cloud reads the clouds.
+    add_test(NAME ros_node COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/ros/test_node.py
+                                   $<TARGET_FILE:geograsp_node> $<TARGET_FILE:geograsp-cli> ${PROJECT_SOURCE_DIR})
+    add_test(NAME ros_bag COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/ros/test_bag.py
+                                  $<TARGET_FILE:geograsp-cli> ${PROJECT_SOURCE_DIR})
+    set_tests_properties(ros_node ros_bag PROPERTIES ENVIRONMENT "${geograsp_py_env}" TIMEOUT 600)
+  endif()
 endif()
 

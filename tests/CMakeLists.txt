@@ -32,9 +32,10 @@ add_executable(geograsp_tests
   render/test_render.cpp
   synth/test_synth.cpp
   cli/test_cli.cpp
+  ros/test_worker.cpp
   fuzz/targets.cpp
 )
-target_link_libraries(geograsp_tests PRIVATE geograsp geograsp_render geograsp_eval geograsp_synth Catch2::Catch2 liblzf::liblzf ${PCL_LIBRARIES}
+target_link_libraries(geograsp_tests PRIVATE geograsp geograsp_ros_core geograsp_render geograsp_eval geograsp_synth Catch2::Catch2 liblzf::liblzf ${PCL_LIBRARIES}
   PkgConfig::CAIRO)  # the render tests decode PNGs with cairo's reader
 target_include_directories(geograsp_tests PRIVATE ${PCL_INCLUDE_DIRS} ${CMAKE_CURRENT_SOURCE_DIR}
   ${PROJECT_SOURCE_DIR}/lib)  # internal headers (the stages, search structures) are tested too

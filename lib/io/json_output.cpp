@@ -145,7 +145,11 @@ json json_point(const Eigen::Vector3d& p) {
   return json::array({json_number(p.x()), json_number(p.y()), json_number(p.z())});
 }
 
-json scene_json(const LoadedCloud& in, const SceneResult& r, const Settings& s) {
+InputInfo input_info(const LoadedCloud& loaded) {
+  return {loaded.path, loaded.format, loaded.fields, loaded.cloud.width, loaded.cloud.height};
+}
+
+json scene_json(const InputInfo& in, const SceneResult& r, const Settings& s) {
   json plane = nullptr;
   if (r.table_source == "ransac")
     plane = json::array({num(r.table.plane.normal.x()), num(r.table.plane.normal.y()), num(r.table.plane.normal.z()),
@@ -170,9 +174,9 @@ json scene_json(const LoadedCloud& in, const SceneResult& r, const Settings& s) 
                 {"points", r.points},
                 {"finite_points", r.finite_points},
                 {"cropped_points", r.cropped.size()},
-                {"width", in.cloud.width},
-                {"height", in.cloud.height},
-                {"organized", in.cloud.organized()},
+                {"width", in.width},
+                {"height", in.height},
+                {"organized", in.height > 1},
                 {"frame", r.frame.source},
                 {"T_camera_cloud", mat4(r.frame.T_camera_cloud)}}},
               {"config", to_json(s)},

@@ -13,9 +13,21 @@ namespace geograsp {
 inline constexpr const char* kSchema = "geograsp/1";
 inline constexpr const char* kVersion = "0.1.0";
 
+/// What a document says of its input: a file's, or a message's (the ROS node).
+struct InputInfo {
+  std::string path;    ///< the file, or what names the message (its topic)
+  std::string format;  ///< "pcd/binary", "rosbag/PointCloud2", "ros/PointCloud2", ...
+  std::vector<std::string> fields;
+  std::uint32_t width = 0, height = 1;
+};
+InputInfo input_info(const LoadedCloud& loaded);
+
 /// Everything about one processed cloud. Coordinates are in the camera frame,
 /// in metres, rounded to the micrometre.
-nlohmann::json scene_json(const LoadedCloud& input, const SceneResult& result, const Settings& settings);
+nlohmann::json scene_json(const InputInfo& input, const SceneResult& result, const Settings& settings);
+inline nlohmann::json scene_json(const LoadedCloud& input, const SceneResult& result, const Settings& settings) {
+  return scene_json(input_info(input), result, settings);
+}
 
 /// A number as every geograsp document writes it: rounded to micro-units (stable
 /// text, readable diffs), null when not finite, never "-0.0".
