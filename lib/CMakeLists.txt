@@ -25,6 +25,7 @@ endfunction()
 # (kernels/), hand and arm targets (robot/), and the function that runs them (pipeline/).
 add_library(geograsp_core
   core/frames.cpp
+  core/frame_check.cpp
   core/crop.cpp
   core/table.cpp
   core/clusters.cpp

@@ -13,6 +13,7 @@ add_executable(geograsp_tests
   core/test_completion.cpp
   core/test_convex_split.cpp
   core/test_footprints.cpp
+  core/test_frame_check.cpp
   robot/test_arm.cpp
   robot/test_hand.cpp
   robot/test_clearance.cpp

@@ -131,7 +131,8 @@ CloudRun run_cloud(const std::string& path, const geograsp::Settings& settings, 
   } catch (const geograsp::Error& e) {
     const auto* input = dynamic_cast<const geograsp::InputError*>(&e);
     run.failed = true;
-    run.error = e.what();
+    // One line that names the file: an InputError about another file (a truth file, a bag's message) names that one.
+    run.error = input ? std::string(e.what()) : path + ": " + e.what();
     run.doc = geograsp::error_json(path, input && input->path() == path ? input->problem() : e.what());
   } catch (const std::bad_alloc&) {
     run.failed = true;

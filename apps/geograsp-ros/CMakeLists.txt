@@ -14,6 +14,7 @@ if(GEOGRASP_ROS)
                     roscpp sensor_msgs std_msgs geometry_msgs visualization_msgs tf2_ros)
   add_executable(geograsp_node node.cpp)
   target_compile_options(geograsp_node PRIVATE -Wall -Wextra)
+  target_compile_definitions(geograsp_node PRIVATE ROS_PACKAGE_NAME="geograsp")  # its logger: ros.geograsp
   target_link_libraries(geograsp_node PRIVATE geograsp_ros_core PkgConfig::GEOGRASP_ROS_DEPS)
   install(TARGETS geograsp_node RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   # A package folder that roslaunch finds through ROS_PACKAGE_PATH, without catkin:

@@ -14,6 +14,7 @@
 #include <tf2_ros/transform_listener.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <cstdio>
 #include <cstring>
 #include <sstream>
 
@@ -268,6 +269,7 @@ class Node {
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // rosconsole writes here: line by line, also into a file
   ros::init(argc, argv, "geograsp_node");
   ros::NodeHandle nh, pnh("~");
   geograsp::Settings settings;

@@ -18,6 +18,7 @@
 #include "core/outliers.hpp"
 #include "core/ranking.hpp"
 #include "core/surface.hpp"
+#include "core/frame_check.hpp"
 #include "core/table.hpp"
 #include "geograsp/errors.hpp"
 #include "kernels/parallel.hpp"
@@ -323,6 +324,17 @@ SceneResult compute_grasps(const Cloud& cloud, const CameraFrame& frame, const S
   return compute_grasps(view_of(cloud), frame, settings);
 }
 
+// A cloud read as seen from its origin that cannot have been (core/frame_check.hpp):
+// a z-up frame without its camera pose. Its whole scene would be one object.
+void refuse_zup_cloud(const std::vector<Vec3>& pts, const std::vector<std::uint32_t>& cropped, const TableFit& table,
+                      const Settings& s) {
+  const std::string why = zup_frame_evidence(pts, cropped, table.plane, float(s.table.distance_threshold_m));
+  if (!why.empty())
+    throw ConfigError("the cloud is in a z-up frame, not seen from its origin (" + why +
+                      "): set input.frame=zup and input.T_zup_camera, the camera pose in that frame (config/haf-zup.json "
+                      "is one; scripts/fit_camera_pose.py fits one to an organized cloud)");
+}
+
 SceneResult compute_grasps(const PointsView& cloud, const CameraFrame& frame, const Settings& requested) {
   // A hand profile assigned by name in C++ brings its values, as --set does.
   const std::optional<Settings> with_profile = detail::with_named_hand_profile(requested);
@@ -368,6 +380,7 @@ SceneResult compute_grasps(const PointsView& cloud, const CameraFrame& frame, co
       for (std::uint32_t i : out.table.inliers) out.labels[i] = 1;
       above = above_plane(pts, cropped, out.table.plane, float(s.table.distance_threshold_m));
     } else {
+      if (frame.source == "camera" || frame.source == "viewpoint_ignored") refuse_zup_cloud(pts, cropped, out.table, s);
       out.table_source = "fallback";
       out.warnings.push_back("no table: " + out.table.reason + "; the whole cloud is one object");
     }

@@ -293,3 +293,14 @@ TEST_CASE("cli: --truth off by default, auto beside the cloud, or one file", "[c
   CHECK(r.err.find("--truth auto") != std::string::npos);
   CHECK(lines(r.err) == 1);
 }
+
+TEST_CASE("cli: a z-up cloud without its camera pose: one line naming the file and what to set, exit 1", "[cli][bad-input]") {
+  Sandbox box;
+  const std::string haf = test::sample("haf_table1_zup.pcd");
+  const Result r = box.cli("grasp " + haf);
+  CHECK(r.status == 1);
+  CHECK(lines(r.err) == 1);
+  CHECK(r.err.rfind("error: " + haf + ": the cloud is in a z-up frame", 0) == 0);
+  CHECK(r.err.find("input.frame=zup and input.T_zup_camera") != std::string::npos);
+  CHECK(box.cli("grasp " + haf + " -c " + test::source_path("config/haf-zup.json") + " -q").status == 0);
+}

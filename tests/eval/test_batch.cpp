@@ -464,13 +464,14 @@ TEST_CASE("cli batch: exit 3 names the clouds without a grasp and why", "[batch]
   test::TempDir box;
   fs::create_directories(box.file("ds"));
   fs::copy_file(test::sample("osd_learn28.pcd"), box.file("ds/a_scene.pcd"));
-  // A z-up cloud read without its configuration: with the paper's method, one object too wide for the hand.
-  fs::copy_file(test::sample("haf_table1_zup.pcd"), box.file("ds/b_zup.pcd"));
+  // One point: no table, the whole cloud one object, too few points for a grasp.
+  test::write_bytes(box.file("ds/b_one.pcd"), "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\n"
+                                              "POINTS 1\nDATA ascii\n0 0 1\n");
   const Cli r = cli(box, "batch " + box.file("ds") + " --set grasp.method=paper -o " + box.file("r.jsonl"));
   CHECK(r.status == 3);
   INFO(r.err);
   CHECK(r.err.find("1 of 2 clouds have no object with a grasp") != std::string::npos);
-  CHECK(r.err.find("b_zup.pcd: 1 object, none with a grasp: 1 too_wide") != std::string::npos);
+  CHECK(r.err.find("b_one.pcd: 1 object, none with a grasp: 1 too_few_points") != std::string::npos);
   CHECK(r.err.find("a_scene.pcd:") == std::string::npos);
   // -q: one line, still on stderr.
   const Cli q = cli(box, "batch " + box.file("ds") + " --set grasp.method=paper -q -o " + box.file("q.jsonl"));

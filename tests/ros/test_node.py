@@ -17,16 +17,16 @@ Everything started is stopped by its process id.
 import json
 import os
 import signal
-import socket
 import subprocess
 import sys
-import tempfile
 import time
 
 import numpy as np
 
 node_bin, cli, src = sys.argv[1:4]
 sys.path.insert(0, os.path.join(src, "tests", "ros"))
+
+from master import Master  # noqa: E402 (from the folder just added)
 
 failures = []
 
@@ -37,53 +37,9 @@ def check(ok, what):
         failures.append(what)
 
 
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-tmp = tempfile.mkdtemp(prefix="geograsp-ros-")
-port = free_port()
-env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % port, ROS_IP="127.0.0.1", ROS_HOME=tmp,
-           ROS_LOG_DIR=os.path.join(tmp, "log"))
-os.environ.update({k: env[k] for k in ("ROS_MASTER_URI", "ROS_IP", "ROS_HOME", "ROS_LOG_DIR")})
-started = []
-
-
-def start(cmd, log):
-    p = subprocess.Popen(cmd, env=env, stdout=open(os.path.join(tmp, log), "w"), stderr=subprocess.STDOUT,
-                         start_new_session=True)
-    started.append(p)
-    return p
-
-
-def stop_all():
-    for p in reversed(started):
-        if p.poll() is None:
-            os.killpg(p.pid, signal.SIGINT)  # its own session: its process group is its id
-            try:
-                p.wait(timeout=15)
-            except subprocess.TimeoutExpired:
-                os.killpg(p.pid, signal.SIGKILL)
-                p.wait()
-
-
-def log_of(name):
-    with open(os.path.join(tmp, name)) as f:
-        return f.read()
-
-
+master = Master().__enter__()
+tmp, env, started, start, log_of = master.tmp, master.env, master.started, master.start, master.log
 try:
-    roscore = start(["roscore", "-p", str(port)], "roscore.log")
-    deadline = time.time() + 30
-    import rosgraph
-    while not rosgraph.is_master_online("http://127.0.0.1:%d" % port):
-        if time.time() > deadline or roscore.poll() is not None:
-            print(log_of("roscore.log"))
-            sys.exit("roscore did not come up")
-        time.sleep(0.2)
-
     import rospy
     from geometry_msgs.msg import TransformStamped
     from geometry_msgs.msg import PoseArray
@@ -204,6 +160,10 @@ try:
     check(without_input(doc) == without_input(want), "osd_learn33: ~result equals the CLI's document but for input")
     check(doc["input"]["path"] == "/grasp_a/cloud" and doc["input"]["format"] == "ros/PointCloud2",
           "osd_learn33: input names the topic")
+    import jsonschema
+    with open(os.path.join(src, "docs", "output-schema.json")) as f:
+        validator = jsonschema.Draft7Validator(json.load(f))
+    check(not list(validator.iter_errors(doc)), "osd_learn33: ~result is valid against docs/output-schema.json")
     poses = got["grasp_a/grasps"][0]
     want_poses = [T_world_camera @ T for T in palm_poses(want)]
     check(poses.header.frame_id == "world" and len(poses.poses) == len(want_poses) and len(want_poses) >= 3,
@@ -238,6 +198,8 @@ try:
         err = json.loads(got["grasp_a/result"][-1].data).get("error", "") if ok else ""
         check(ok and words in err, "malformed (%s): an error on ~result: %s" % (what, err))
         check(node_a.poll() is None, "malformed (%s): the node lives" % what)
+        check(ok and not list(validator.iter_errors(json.loads(got["grasp_a/result"][-1].data))),
+              "malformed (%s): its error document is valid against the schema" % what)
         time.sleep(0.1)
     pub_a.publish(good)
     n = len(got["grasp_a/result"])
@@ -285,7 +247,7 @@ try:
     check(launch.returncode == 0 and "geograsp_node cloud_in:=/cam/points" in launch.stdout,
           "roslaunch geograsp geograsp.launch starts the node on the cloud asked for: " + launch.stdout.strip())
 finally:
-    stop_all()
+    master.stop()
 
 for p in started[1:]:
     check(p.returncode == 0 or p.returncode == -signal.SIGINT, "node %d exits cleanly on SIGINT (status %s)" %
