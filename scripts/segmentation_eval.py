@@ -3,7 +3,7 @@
 
 Usage: segmentation_eval.py FOLDER [-c CONFIG.json] [--set key=value]... [--methods euclidean,convex,lccp]
            [--min-iou 0.5] [--table-labels 1-9] [--object-min-label 20] [--json OUT.json] [--per-scene]
-           [--every N] [--object-points LO-HI]
+           [--every N] [--object-points LO-HI] [--folds K [--grid key=v1,v2,...]...]
 
 Every PCD or PLY file in FOLDER with a `label` field is run through geograsp
 (the Python module: build with -DGEOGRASP_PYTHON=ON, then PYTHONPATH=build/python,
@@ -28,6 +28,15 @@ Prints one line per scene with --per-scene, then the totals; --json writes both.
 methods side by side: matched, merged, split, missed, and the time per scene
 (the clusters stage, and the whole method) of each, from the same run; lccp
 needs a module built with PCL's segmentation (the geograsp_lccp target).
+--folds K cross-validates the thresholds: the scenes (sorted by name) go to K
+folds, scene i to fold i mod K; for each fold, every combination of the --grid
+values (default: the convex segmentation's table.distance_threshold_m,
+cluster.concavity_rad and cluster.roughness_factor, each at its default and
+about a third below and above) is scored on the other folds, the one matching
+the most objects there is chosen (a tie goes to the configured values), and it
+is measured on the fold it never saw. It prints, per fold, the choice, its
+recall where it was chosen and where it was not, and the configured values'
+recall on that fold; then the held-out recall over all folds and its spread.
 Exit status 0, 1 on a file it cannot read (named on stderr, the others still count).
 """
 
@@ -129,7 +138,16 @@ def main() -> int:
                     help="organized clouds at every Nth row and column (a sensor of 1/N the resolution)")
     ap.add_argument("--object-points", metavar="LO-HI",
                     help="count only the labelled objects of LO to HI points (e.g. 200-350)")
+    ap.add_argument("--folds", type=int, default=0, metavar="K",
+                    help="cross-validate the --grid thresholds over K folds of the scenes")
+    ap.add_argument("--grid", action="append", default=[], metavar="KEY=V1,V2,...",
+                    help="a setting's candidate values for --folds (repeatable)")
     a = ap.parse_args()
+    if a.folds:
+        if a.folds < 2 or a.methods:
+            print("segmentation_eval: --folds needs K >= 2 and no --methods", file=sys.stderr)
+            return 2
+        return cross_validate(a)
     try:
         object_points = parse_range(a.object_points) if a.object_points else None
     except ValueError:
@@ -220,6 +238,97 @@ def main() -> int:
             doc["methods"] = {m: block(m) for m in methods}
         with open(a.json, "w") as f:
             json.dump(doc, f, indent=1)
+    return 1 if failed else 0
+
+
+DEFAULT_GRID = ["table.distance_threshold_m=0.004,0.006,0.008", "cluster.concavity_rad=0.35,0.5,0.65",
+                "cluster.roughness_factor=1.8,2.4,3.0"]
+
+
+def cross_validate(a) -> int:
+    import itertools
+
+    import geograsp
+
+    grid = []
+    for g in a.grid or DEFAULT_GRID:
+        key, sep, values = g.partition("=")
+        if not sep or not values:
+            print(f"segmentation_eval: --grid {g}: expected key=v1,v2,...", file=sys.stderr)
+            return 2
+        grid.append((key, values.split(",")))
+    combos = [tuple(zip([k for k, _ in grid], vs)) for vs in itertools.product(*[v for _, v in grid])]
+    try:
+        base = make_settings(geograsp, a.set, a.config)
+        settings = [make_settings(geograsp, a.set + [f"{k}={v}" for k, v in c], a.config) for c in combos]
+    except ValueError as e:
+        print(f"segmentation_eval: {e}", file=sys.stderr)
+        return 2
+    def value_of(key):
+        return base[key]
+
+    # The combination equal to the configured values wins ties (else the first listed).
+    def distance(c):
+        return sum(abs(float(v) - float(value_of(k))) / max(abs(float(value_of(k))), 1e-9) for k, v in c)
+    preference = sorted(range(len(combos)), key=lambda i: (distance(combos[i]), i))
+    rank = {i: r for r, i in enumerate(preference)}
+    files = sorted(f for f in os.listdir(a.folder) if f.lower().endswith((".pcd", ".ply")))
+    counts = []  # per scene: (objects, [matched per combination], matched with the configured values)
+    names = []
+    failed = 0
+    for name in files:
+        path = os.path.join(a.folder, name)
+        try:
+            cloud = geograsp.read_cloud(path)
+        except (geograsp.Error, OSError, ValueError) as e:
+            print(f"segmentation_eval: {path}: {e}", file=sys.stderr)
+            failed += 1
+            continue
+        if cloud.labels is None:
+            continue
+        row, objects = [], 0
+        for s in settings + [base]:
+            c = score_scene(cloud.labels, geograsp.compute_grasps(cloud, settings=s).labels, a.min_iou,
+                            a.object_min_label, None)
+            row.append(c["matched"])
+            objects = c["objects"]
+        counts.append((objects, row[:-1], row[-1]))
+        names.append(name)
+    k = a.folds
+    folds = []
+    held_matched = held_objects = 0
+    for f in range(k):
+        train = [i for i in range(len(counts)) if i % k != f]
+        test = [i for i in range(len(counts)) if i % k == f]
+        train_objects = sum(counts[i][0] for i in train)
+        test_objects = sum(counts[i][0] for i in test)
+        score = [sum(counts[i][1][j] for i in train) for j in range(len(combos))]
+        best = max(range(len(combos)), key=lambda j: (score[j], -rank[j]))
+        held = sum(counts[i][1][best] for i in test)
+        as_configured = sum(counts[i][2] for i in test)
+        held_matched += held
+        held_objects += test_objects
+        folds.append({"fold": f + 1, "scenes": [names[i] for i in test], "chosen": dict(combos[best]),
+                      "train": [score[best], train_objects], "held_out": [held, test_objects],
+                      "configured_held_out": [as_configured, test_objects]})
+        chosen = " ".join(f"{kk}={v}" for kk, v in combos[best])
+        print(f"fold {f + 1} ({len(test)} scenes): chose {chosen}: {score[best]}/{train_objects} "
+              f"({score[best] / max(train_objects, 1):.3f}) where chosen, held out {held}/{test_objects} "
+              f"({held / max(test_objects, 1):.3f}); the configured values there {as_configured}/{test_objects} "
+              f"({as_configured / max(test_objects, 1):.3f})")
+    rates = [fo["held_out"][0] / max(fo["held_out"][1], 1) for fo in folds]
+    configured_all = sum(c[2] for c in counts)
+    all_objects = sum(c[0] for c in counts)
+    print(f"cross-validated ({k} folds, {len(combos)} combinations, {len(counts)} scenes): held out "
+          f"{held_matched}/{held_objects} ({held_matched / max(held_objects, 1):.3f}), folds "
+          f"{min(rates):.3f}-{max(rates):.3f}; the configured values {configured_all}/{all_objects} "
+          f"({configured_all / max(all_objects, 1):.3f}), tuned on all of these scenes")
+    if a.json:
+        with open(a.json, "w") as out:
+            json.dump({"schema": "geograsp-segmentation-eval/1", "folder": a.folder, "min_iou": a.min_iou,
+                       "settings": a.set, "grid": [[kk, v] for kk, v in grid], "folds": folds,
+                       "held_out": [held_matched, held_objects],
+                       "configured": [configured_all, all_objects]}, out, indent=1)
     return 1 if failed else 0
 
 

@@ -181,6 +181,33 @@ int clutter(const Options& o) {
   return 0;
 }
 
+// Stacks (issue 36): 1-2 stacks of 2-4 objects resting flush on one another,
+// and 0-2 objects alone, seen as the clutter set is; each object its own label.
+int stacks(const Options& o) {
+  const std::vector<ObjectModel> cat = catalogue(o.meshes);
+  const Table table;
+  int objects_n = 0, stacked = 0;
+  for (int i = 0; i < o.count; ++i) {
+    const std::vector<Placed> placed = stack_scene(cat, o.seed * 1000003u + std::uint64_t(i));
+    Camera cam = clutter_camera();
+    const Sensor sensor = sensor_of(o, 7000 + std::uint64_t(i));
+    const Cloud cloud = crop_to_objects(render_scene(cam, placed, table, sensor), cam, 30, 25);
+    char name[32];
+    std::snprintf(name, sizeof name, "stacks_%03d", i);
+    write(o.out, name, cam, cloud, placed, table, sensor, o.meshes);
+    objects_n += int(placed.size());
+    for (const Placed& p : placed) stacked += p.T_world_object.translation().z() > 0 &&
+                                              [&] {  // lifted off the table: resting on another
+                                                double low = 1e9;
+                                                for (const auto& s : surface_samples(*p.model))
+                                                  low = std::min(low, (p.T_world_object * s).z());
+                                                return low > 0.001;
+                                              }();
+  }
+  std::printf("%d scenes in %s: %d objects, %d of them on another\n", o.count, o.out.c_str(), objects_n, stacked);
+  return 0;
+}
+
 // A scene again without some of its objects (the clearing trials): the truth
 // file's camera, sensor and objects, less those whose labels are given,
 // rendered and cropped as the clutter set is. The objects keep their order
@@ -324,6 +351,7 @@ int main(int argc, char** argv) {
   CLI::App* sc = app.add_subcommand("scenes", "Clear-the-table scenes and the 10-object scene");
   CLI::App* ds = app.add_subcommand("dataset", "Isolated objects without table, OUT/<name>/<n>/cloud.pcd");
   CLI::App* cl = app.add_subcommand("clutter", "Cluttered tables: 3-6 objects, about 40% touching a neighbour");
+  CLI::App* st = app.add_subcommand("stacks", "Stacks: 1-2 columns of 2-4 objects resting flush on one another");
   CLI::App* rr = app.add_subcommand("rerender", "A rendered scene again without some of its objects (clearing trials)");
   std::string truth_in;
   std::vector<std::uint32_t> without;
@@ -333,8 +361,9 @@ int main(int argc, char** argv) {
   rr->add_option("--meshes", o.meshes, "Folder of the YCB meshes (data/samples/meshes)");
   CLI::App* scl = app.add_subcommand("scaling", "geograsp-cli bench --scaling's clouds: 10 objects at 160-640 px, 1-20 at 640");
   scl->add_option("OUTDIR", o.out, "Output folder")->required();
-  add(obj), add(sc), add(ds), add(cl);
+  add(obj), add(sc), add(ds), add(cl), add(st);
   cl->add_option("--count", o.count, "Scenes to render")->check(CLI::Range(1, 100000));
+  st->add_option("--count", o.count, "Scenes to render")->check(CLI::Range(1, 100000));
   obj->add_option("--camera-seed", o.camera_seed,
                   "Not 0: each camera 0.6-1.0 m away and 25-50 degrees above the table, drawn from this seed "
                   "(a second set, to check that a method is not tuned to the bundled poses)");
@@ -348,6 +377,7 @@ int main(int argc, char** argv) {
     if (*ds) return dataset(o);
     if (*scl) return scaling(o);
     if (*cl) return clutter(o);
+    if (*st) return stacks(o);
     if (*rr) return rerender(o, truth_in, without);
   } catch (const geograsp::Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

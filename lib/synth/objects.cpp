@@ -488,6 +488,114 @@ std::vector<Placed> clutter_scene(const std::vector<ObjectModel>& cat, std::uint
   return placed;
 }
 
+namespace {
+
+// The xy box and the height of an object's flat top, placed: the samples within 3 mm of its highest.
+struct Top {
+  Eigen::Vector2d lo, hi;
+  double z = 0;
+};
+Top top_of(const Placed& p, const std::vector<Vector3d>& samples) {
+  Top t;
+  t.z = -std::numeric_limits<double>::infinity();
+  for (const Vector3d& s : samples) t.z = std::max(t.z, (p.T_world_object * s).z());
+  t.lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+  t.hi = -t.lo;
+  for (const Vector3d& s : samples) {
+    const Vector3d w = p.T_world_object * s;
+    if (w.z() < t.z - 0.003) continue;
+    t.lo = t.lo.cwiseMin(w.head<2>()), t.hi = t.hi.cwiseMax(w.head<2>());
+  }
+  return t;
+}
+
+// Flat-topped in this pose: every box pose; cylinders and the YCB cans and boxes standing.
+bool stackable(const ObjectModel& m, const std::string& pose) {
+  if (m.category == "box") return true;
+  const bool standing = pose == "standing" || pose == "standing_yaw90" || pose == "upside_down";
+  if (m.category == "cylinder") return standing;
+  return m.category == "mesh" && standing &&
+         (m.name.find("can") != std::string::npos || m.name.find("box") != std::string::npos);
+}
+
+}  // namespace
+
+std::vector<Placed> stack_scene(const std::vector<ObjectModel>& cat, std::uint64_t seed, const Eigen::Vector2d& half) {
+  std::uint64_t state = mix(seed * 0x9e3779b97f4a7c15ull + 11);
+  auto uniform = [&]() {
+    state = mix(state);
+    return double(state >> 11) / 9007199254740992.0;
+  };
+  std::vector<Placed> placed;
+  std::vector<std::pair<Eigen::Vector2d, double>> footprints;  // centre, radius of each stack or single
+  auto free_at = [&](const Eigen::Vector2d& c, double r) {
+    for (const auto& [c2, r2] : footprints)
+      if ((c - c2).norm() < r + r2 + 0.015) return false;
+    return std::abs(c.x()) <= half.x() && std::abs(c.y()) <= half.y();
+  };
+  auto pick = [&](bool flat_top, const ObjectModel*& m, Matrix3d& R, std::string& pose) {
+    for (int attempt = 0; attempt < 100; ++attempt) {
+      m = &cat[std::size_t(uniform() * double(cat.size())) % cat.size()];
+      const std::vector<Pose> poses = resting_poses(*m);
+      const Pose& p = poses[std::size_t(uniform() * double(poses.size())) % poses.size()];
+      if (flat_top && !stackable(*m, p.name)) continue;
+      R = Rz(2 * kPi * uniform()) * p.T_world_object.linear();
+      pose = p.name;
+      return true;
+    }
+    return false;
+  };
+  const int stacks = 1 + int(uniform() * 2), singles = int(uniform() * 3);
+  for (int k = 0; k < stacks + singles; ++k) {
+    const bool stack = k < stacks;
+    for (int attempt = 0; attempt < 100; ++attempt) {
+      const ObjectModel* m = nullptr;
+      Matrix3d R;
+      std::string pose;
+      if (!pick(stack, m, R, pose)) break;
+      const Eigen::Vector2d c((2 * uniform() - 1) * half.x(), (2 * uniform() - 1) * half.y());
+      if (!free_at(c, bound_radius(*m))) continue;
+      std::vector<Placed> column = {{m, rest(*m, R, c.x(), c.y()), pose}};
+      double radius = bound_radius(*m);
+      const int height = stack ? 2 + int(uniform() * 3) : 1;
+      while (int(column.size()) < height) {
+        const Top top = top_of(column.back(), surface_samples(*column.back().model));
+        bool on = false;
+        for (int tries = 0; tries < 60 && !on; ++tries) {
+          const ObjectModel* u = nullptr;
+          Matrix3d Ru;
+          std::string pose_u;
+          const bool last = int(column.size()) + 1 == height;
+          if (!pick(!last, u, Ru, pose_u)) break;
+          const Eigen::Vector2d mid = 0.5 * (top.lo + top.hi);
+          Placed q{u, rest(*u, Ru, mid.x(), mid.y()), pose_u};
+          // Its footprint within the top below, 2 cm over at most; the stack within 0.35 m.
+          const std::vector<Vector3d> us = surface_samples(*u);
+          Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e9), hi = -lo;
+          double up = 0;
+          for (const Vector3d& s : us) {
+            const Vector3d w = q.T_world_object * s;
+            lo = lo.cwiseMin(w.head<2>()), hi = hi.cwiseMax(w.head<2>()), up = std::max(up, w.z());
+          }
+          if ((top.lo - lo).maxCoeff() > 0.02 || (hi - top.hi).maxCoeff() > 0.02) continue;
+          if (top.z + 0.0005 + up > 0.35) continue;
+          q.T_world_object.translation().z() += top.z + 0.0005;
+          column.push_back(q);
+          radius = std::max(radius, bound_radius(*u));
+          on = true;
+        }
+        if (!on) break;
+      }
+      if (stack && column.size() < 2) continue;
+      if (!free_at(c, radius)) continue;
+      footprints.emplace_back(c, radius);
+      placed.insert(placed.end(), column.begin(), column.end());
+      break;
+    }
+  }
+  return placed;
+}
+
 Vector3d centre_of_mass(const ObjectModel& o) {
   if (o.parts.size() == 1 && o.parts[0].kind == ShapeKind::mesh) return o.parts[0].mesh->volume_centroid();
   // The union of the parts, sampled on a grid over the bounding box.

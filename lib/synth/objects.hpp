@@ -89,6 +89,14 @@ double object_gap(const Placed& a, const std::vector<Eigen::Vector3d>& a_samples
 std::vector<Placed> clutter_scene(const std::vector<ObjectModel>& catalogue, std::uint64_t seed, double touching = 0.4,
                                   const Eigen::Vector2d& half_extent_m = Eigen::Vector2d(0.22, 0.16));
 
+/// Stacks (geograsp-synth stacks, issue 36): 1-2 stacks of 2-4 objects, each
+/// resting flush (0.5 mm) on the flat top of the one below (boxes in any pose,
+/// cylinders and YCB cans and boxes standing; the one above overhanging the top
+/// by at most 2 cm, a stack at most 0.35 m high), and 0-2 objects standing alone,
+/// at least 1.5 cm from everything else. Deterministic in `seed`.
+std::vector<Placed> stack_scene(const std::vector<ObjectModel>& catalogue, std::uint64_t seed,
+                                const Eigen::Vector2d& half_extent_m = Eigen::Vector2d(0.2, 0.14));
+
 /// Centre of mass (uniform density) of an object, object frame.
 Eigen::Vector3d centre_of_mass(const ObjectModel& object);
 

@@ -168,3 +168,29 @@ def test_every_reads_organized_clouds_at_a_lower_resolution(tmp_path, capsys, mo
     assert seg.main() == 2
     monkeypatch.setattr("sys.argv", ["segmentation_eval.py", str(tmp_path), "--object-points", "a-b"])
     assert seg.main() == 2
+
+
+def test_folds_choose_on_the_other_folds_and_measure_on_the_held_out_one(tmp_path, capsys, monkeypatch):
+    import json
+    real = os.path.join(ROOT, "data", "samples", "real")
+    for name in ("osd_learn0.pcd", "osd_learn20.pcd", "osd_learn27_quarter.pcd", "osd_learn28.pcd"):
+        shutil.copy(os.path.join(real, name), tmp_path / name)
+    out = tmp_path / "folds.json"
+    # A useless candidate (a 15 cm table band: the objects' lower parts become table) beside the default.
+    monkeypatch.setattr("sys.argv", ["segmentation_eval.py", str(tmp_path), "--folds", "2", "--grid",
+                                     "table.distance_threshold_m=0.15,0.006", "--json", str(out)])
+    assert seg.main() == 0
+    d = json.load(open(out))
+    assert len(d["folds"]) == 2
+    for f in d["folds"]:
+        assert f["chosen"] == {"table.distance_threshold_m": "0.006"}  # chosen on the other fold's scenes
+        assert f["held_out"] == f["configured_held_out"]
+        assert len(f["scenes"]) == 2
+    assert d["folds"][0]["scenes"] == ["osd_learn0.pcd", "osd_learn27_quarter.pcd"]  # scene i to fold i mod 2
+    assert d["held_out"] == d["configured"]
+    assert d["held_out"][1] == sum(f["held_out"][1] for f in d["folds"])
+    assert "cross-validated (2 folds, 2 combinations, 4 scenes)" in capsys.readouterr().out
+    monkeypatch.setattr("sys.argv", ["segmentation_eval.py", str(tmp_path), "--folds", "1"])
+    assert seg.main() == 2
+    monkeypatch.setattr("sys.argv", ["segmentation_eval.py", str(tmp_path), "--folds", "2", "--grid", "nokey"])
+    assert seg.main() == 2

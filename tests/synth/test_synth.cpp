@@ -67,6 +67,36 @@ TEST_CASE("synth: the clutter set's first scenes regenerate byte for byte, its o
   }
 }
 
+TEST_CASE("synth: stacks rest flush on one another, none overlapping, within 0.35 m", "[synth]") {
+  const std::vector<ObjectModel> cat = catalogue(test::source_path("data/samples/meshes"));
+  std::size_t on_another = 0;
+  for (std::uint64_t seed = 1; seed < 6; ++seed) {
+    const std::vector<Placed> placed = stack_scene(cat, seed);
+    REQUIRE(placed.size() >= 2);
+    CHECK(placed.size() == stack_scene(cat, seed).size());  // deterministic
+    for (std::size_t a = 0; a < placed.size(); ++a) {
+      double low = 1e9, high = -1e9;
+      for (const Vector3d& s : surface_samples(*placed[a].model)) {
+        const double z = (placed[a].T_world_object * s).z();
+        low = std::min(low, z), high = std::max(high, z);
+      }
+      CHECK(high <= 0.3501);
+      CHECK(low >= -1e-6);
+      bool rests = low < 1e-3;  // on the table, or 0.5 mm above the top of another
+      for (std::size_t b = 0; b < placed.size(); ++b) {
+        if (b == a) continue;
+        CHECK(object_gap(placed[a], surface_samples(*placed[a].model), placed[b], surface_samples(*placed[b].model)) >
+              0.0002);
+        double top = -1e9;
+        for (const Vector3d& s : surface_samples(*placed[b].model)) top = std::max(top, (placed[b].T_world_object * s).z());
+        if (low > 1e-3 && std::abs(low - top - 0.0005) < 1e-4) rests = true, ++on_another;
+      }
+      CHECK(rests);
+    }
+  }
+  CHECK(on_another >= 5);
+}
+
 TEST_CASE("synth: the sensor model's noise, quantization and dropouts", "[synth]") {
   // A wall 0.8 m in front of the camera, then tilted 85 degrees.
   ObjectModel wall{"wall", "box", Vector3d(2, 0.01, 2), {}, "", 1};
