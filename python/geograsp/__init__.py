@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import json as _json
 from dataclasses import dataclass, field
-from typing import Any, Dict, List, Optional
+from typing import Any, Dict, Iterator, List, Optional, Tuple
 
 import numpy as np
 
@@ -34,7 +34,7 @@ from ._geograsp import ConfigError, Error, InputError
 
 __all__ = [
     "Cloud", "Settings", "Result", "SceneObject", "Grasp", "Hand", "ArmTarget",
-    "read_cloud", "compute_grasps", "from_open3d",
+    "read_cloud", "read_bag", "BagMessage", "compute_grasps", "from_open3d",
     "Error", "InputError", "ConfigError", "__version__",
 ]
 __version__ = _geograsp.version
@@ -158,7 +158,46 @@ def _rgb_of(rgba: np.ndarray) -> np.ndarray:
 def read_cloud(path) -> Cloud:
     """Reads a PCD or PLY file with the CLI's reader and limits (bounded memory,
     a one-line :class:`InputError` naming the file for anything broken)."""
-    d = _geograsp.read_cloud(str(path))
+    return _cloud_of(_geograsp.read_cloud(str(path)))
+
+
+@dataclass(frozen=True)
+class BagMessage:
+    """One sensor_msgs/PointCloud2 message of a ROS 1 bag: its topic, its position
+    among the topic's messages (from 0), its header's stamp and frame, and the
+    time the bag recorded it at (seconds, nanoseconds)."""
+    topic: str
+    index: int
+    stamp: Tuple[int, int]
+    frame_id: str
+    bag_time: Tuple[int, int]
+
+
+def read_bag(path, topic: str, every: int = 1) -> Iterator[Tuple[BagMessage, Cloud]]:
+    """The PointCloud2 messages on ``topic`` of a ROS 1 bag (format 2.0, uncompressed
+    chunks), every ``every``-th from the first, as (BagMessage, Cloud) in file order;
+    no ROS needed (``geograsp-cli batch BAG --topic T`` reads them the same way). The
+    bag is read from its start, never through its index: a bag cut short gives every
+    message before the cut, then raises :class:`InputError` saying where it stopped.
+    An unknown topic, or one that is not PointCloud2, raises at once, naming the bag's
+    cloud topics."""
+    path = str(path)
+    bag = _geograsp.scan_bag(path, topic, int(every))
+    kind = bag["topics"].get(topic)
+    clouds = ", ".join(t for t, k in sorted(bag["topics"].items()) if k == "sensor_msgs/PointCloud2") or "none"
+    if kind is None and not bag["error"]:
+        raise InputError(f"{path}: no topic {topic}; its PointCloud2 topics: {clouds}")
+    if kind is not None and kind != "sensor_msgs/PointCloud2":
+        raise InputError(f"{path}: topic {topic} carries {kind}, not sensor_msgs/PointCloud2")
+    for m in bag["messages"]:
+        d = _geograsp.read_bag_cloud(path, m)
+        yield (BagMessage(topic=m["topic"], index=m["index"], stamp=(d["stamp_sec"], d["stamp_nsec"]),
+                          frame_id=d["frame_id"], bag_time=(m["bag_sec"], m["bag_nsec"])), _cloud_of(d))
+    if bag["error"]:
+        raise InputError(f"{path}: {bag['error']}")
+
+
+def _cloud_of(d: dict) -> Cloud:
     h, w = d["height"], d["width"]
     points = d["points"]
     rgba, labels = d["rgba"], d["labels"]

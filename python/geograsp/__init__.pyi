@@ -1,6 +1,6 @@
 # Type stubs of the geograsp package (editors, mypy). Units: metres, radians;
 # every result in the camera frame (x right, y down, z forward).
-from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, Iterator, List, Optional, Sequence, Tuple, Union
 import os
 import numpy as np
 import numpy.typing as npt
@@ -89,6 +89,15 @@ class Result:
     def to_json(self) -> str: ...
 
 def read_cloud(path: Union[str, os.PathLike]) -> Cloud: ...
+
+class BagMessage:
+    topic: str
+    index: int
+    stamp: Tuple[int, int]
+    frame_id: str
+    bag_time: Tuple[int, int]
+
+def read_bag(path: Union[str, os.PathLike], topic: str, every: int = ...) -> Iterator[Tuple[BagMessage, Cloud]]: ...
 def from_open3d(pcd: Any, name: str = ...) -> Cloud: ...
 def compute_grasps(points: Union[Cloud, npt.ArrayLike], colors: Optional[npt.ArrayLike] = ...,
                    settings: Optional[Settings] = ..., *, organized: Union[None, bool, Tuple[int, int]] = ...,

@@ -191,6 +191,37 @@ PYBIND11_MODULE(_geograsp, m) {
     }
     return cloud_dict(in);
   });
+  // ROS 1 bags, read without ROS (lib/io/rosbag.cpp): the messages of a topic, then each as a cloud.
+  m.def("scan_bag", [](const std::string& path, const std::string& topic, std::uint64_t every) {
+    geograsp::BagContents bag;
+    {
+      py::gil_scoped_release release;
+      bag = geograsp::scan_bag(path, topic, every);
+    }
+    py::list messages;
+    for (const geograsp::BagMessage& m : bag.messages) {
+      py::dict d;
+      d["topic"] = m.topic, d["index"] = m.index, d["bag_sec"] = m.stamp_sec, d["bag_nsec"] = m.stamp_nsec;
+      d["offset"] = m.offset, d["size"] = m.size;
+      messages.append(d);
+    }
+    py::dict out;
+    out["messages"] = messages, out["topics"] = bag.topics, out["error"] = bag.error;
+    return out;
+  });
+  m.def("read_bag_cloud", [](const std::string& path, const py::dict& d) {
+    geograsp::BagMessage m;
+    m.topic = d["topic"].cast<std::string>(), m.index = d["index"].cast<std::uint64_t>();
+    m.offset = d["offset"].cast<std::uint64_t>(), m.size = d["size"].cast<std::uint32_t>();
+    geograsp::BagCloud c;
+    {
+      py::gil_scoped_release release;
+      c = geograsp::read_bag_cloud(path, m);
+    }
+    py::dict out = cloud_dict(c.loaded);
+    out["frame_id"] = c.frame_id, out["stamp_sec"] = c.stamp_sec, out["stamp_nsec"] = c.stamp_nsec;
+    return out;
+  });
   m.def("compute", &compute, py::arg("points"), py::arg("width"), py::arg("height"),
         py::arg("viewpoint"), py::arg("settings"), py::arg("name"), py::arg("format"), py::arg("fields"));
 }

@@ -277,3 +277,29 @@ def test_import_loads_no_pcl():
     assert run.returncode == 0, run.stderr[-2000:]
     assert "calling init" in run.stderr  # the loader's listing is there
     assert "libpcl" not in run.stderr
+
+
+def test_read_bag_gives_each_pointcloud2_message_and_says_where_a_cut_bag_stops(tmp_path):
+    import geograsp
+    bag = os.path.join(os.environ.get("GEOGRASP_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", "..")),
+                       "tests", "io", "data", "three_clouds.bag")
+    got = list(geograsp.read_bag(bag, "/cloud"))
+    assert [m.index for m, _ in got] == [0, 1, 2]
+    m, c = got[2]
+    assert m.stamp == (102, 0) and m.bag_time == (202, 0) and m.frame_id == "camera" and m.topic == "/cloud"
+    assert c.points.shape == (4, 5, 3) and c.format == "rosbag/PointCloud2"
+    assert np.isnan(c.points[0, 3]).all()  # invalid pixels kept
+    assert c.points[1, 2, 2] == pytest.approx(0.7)
+    assert [m.index for m, _ in geograsp.read_bag(bag, "/cloud", every=2)] == [0, 2]
+    with pytest.raises(geograsp.InputError, match="carries std_msgs/String"):
+        list(geograsp.read_bag(bag, "/chatter"))
+    with pytest.raises(geograsp.InputError, match="its PointCloud2 topics: /cloud"):
+        list(geograsp.read_bag(bag, "/camera"))
+    data = open(bag, "rb").read()
+    cut = tmp_path / "cut.bag"
+    cut.write_bytes(data[: len(data) * 2 // 3])
+    seen = []
+    with pytest.raises(geograsp.InputError, match="truncated"):
+        for m, _ in geograsp.read_bag(cut, "/cloud"):
+            seen.append(m.index)
+    assert seen == [0]  # the second message lies past the cut
