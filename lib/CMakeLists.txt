@@ -73,7 +73,9 @@ add_library(geograsp_io
   io/rosbag.cpp
 )
 geograsp_part(geograsp_io)
-target_link_libraries(geograsp_io PUBLIC geograsp_core nlohmann_json::nlohmann_json PRIVATE liblzf::liblzf)
+# lz4 and bz2 (liblz4-dev, libbz2-dev): the compressed chunks of ROS bags; by name, so that an
+# installed static archive needs nothing but -llz4 -lbz2 from its users.
+target_link_libraries(geograsp_io PUBLIC geograsp_core nlohmann_json::nlohmann_json PRIVATE liblzf::liblzf lz4 bz2)
 set_target_properties(geograsp_io PROPERTIES EXPORT_NAME io)
 add_library(geograsp::io ALIAS geograsp_io)
 

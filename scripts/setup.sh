@@ -12,7 +12,8 @@ set -euo pipefail
 mode=${1:-runtime}
 root=$(cd "$(dirname "$0")/.." && pwd)
 
-packages=(cmake g++ make pkg-config libeigen3-dev libcli11-dev nlohmann-json3-dev libspdlog-dev liblzf-dev libcairo2-dev)
+packages=(cmake g++ make pkg-config libeigen3-dev libcli11-dev nlohmann-json3-dev libspdlog-dev liblzf-dev libcairo2-dev
+          liblz4-dev libbz2-dev)
 ros_packages=(libroscpp-dev libsensor-msgs-dev libstd-msgs-dev libgeometry-msgs-dev libvisualization-msgs-dev
               libtf2-ros-dev)
 if [ "$mode" = test ] || [ "$mode" = sanitize ]; then

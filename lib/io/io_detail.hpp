@@ -19,6 +19,8 @@ LoadedCloud parse_pcd(std::string_view bytes, const std::string& name, const Rea
 LoadedCloud parse_ply(std::string_view bytes, const std::string& name, const ReadLimits& limits);
 /// scan_bag on bytes in memory (the fuzz target); throws std::invalid_argument for no bag.
 BagContents scan_bag_bytes(std::string_view bytes, const std::string& topic, std::uint64_t every);
+/// A listed message's bytes from a bag in memory (its chunk decompressed); false when they cannot be had.
+bool bag_message_bytes(std::string_view bytes, const BagMessage& message, std::string& out);
 
 /// Splits on spaces and tabs.
 inline std::vector<std::string_view> split_words(std::string_view line) {

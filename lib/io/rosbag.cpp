@@ -2,10 +2,13 @@
 // "#ROSBAG V2.0\n", records of [uint32 header length][header][uint32 data
 // length][data], all little-endian. A header is fields [uint32 length]
 // "name=value", its "op" field the record's kind. Messages and their
-// connections (topic, type) sit in chunks; the index at the end is not read.
+// connections (topic, type) sit in chunks, uncompressed or compressed whole
+// (lz4: the LZ4 frame format; bz2); the index at the end is not read.
 #include "geograsp/rosbag.hpp"
 
+#include <bzlib.h>
 #include <fcntl.h>
+#include <lz4frame.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -58,19 +61,84 @@ const std::string* field(const Fields& f, const char* name) {
 // Reads `n` bytes at `offset` into `out`; false past the end.
 using ReadAt = std::function<bool(std::uint64_t offset, std::size_t n, std::uint8_t* out)>;
 
+// A chunk's data decompressed to exactly `raw_size` bytes, or false. The output grows as it is
+// produced (1 MiB at a time), never from the claimed size alone: a lie costs nothing.
+bool decompress(const std::string& compression, const std::uint8_t* in, std::size_t n, std::uint32_t raw_size,
+                std::string& out) {
+  constexpr std::size_t kStep = 1 << 20;
+  out.clear();
+  if (compression == "lz4") {
+    LZ4F_dctx* ctx = nullptr;
+    if (LZ4F_isError(LZ4F_createDecompressionContext(&ctx, LZ4F_VERSION))) return false;
+    std::size_t used = 0, result = 1;
+    while (result != 0 && out.size() <= raw_size) {  // with no input left, it still flushes what it holds
+      const std::size_t at = out.size();
+      out.resize(at + kStep);
+      std::size_t dst = kStep, src = n - used;
+      result = LZ4F_decompress(ctx, out.data() + at, &dst, in + used, &src, nullptr);
+      out.resize(at + dst);
+      used += src;
+      if (LZ4F_isError(result) || (dst == 0 && src == 0)) break;
+    }
+    LZ4F_freeDecompressionContext(ctx);
+    return result == 0 && out.size() == raw_size;
+  }
+  if (compression == "bz2") {
+    bz_stream z{};
+    if (BZ2_bzDecompressInit(&z, 0, 0) != BZ_OK) return false;
+    z.next_in = const_cast<char*>(reinterpret_cast<const char*>(in));
+    z.avail_in = unsigned(n);
+    int rc = BZ_OK;
+    while (rc == BZ_OK && out.size() <= raw_size) {
+      const std::size_t at = out.size();
+      out.resize(at + kStep);
+      z.next_out = out.data() + at;
+      z.avail_out = unsigned(kStep);
+      rc = BZ2_bzDecompress(&z);
+      out.resize(at + kStep - z.avail_out);
+      if (rc == BZ_OK && z.avail_in == 0 && z.avail_out != 0) break;  // the input ended before the stream did
+    }
+    BZ2_bzDecompressEnd(&z);
+    return rc == BZ_STREAM_END && out.size() == raw_size;
+  }
+  return false;
+}
+
+// The bytes [offset, offset + n) of a message: in the file, or in its chunk decompressed.
+bool message_bytes(const ReadAt& read, std::uint64_t file_size, const BagMessage& m, std::string& out) {
+  if (m.chunk.compression.empty()) {
+    if (m.offset > file_size || m.size > file_size - m.offset) return false;
+    out.assign(m.size, '\0');
+    return read(m.offset, m.size, reinterpret_cast<std::uint8_t*>(out.data()));
+  }
+  const BagChunk& c = m.chunk;
+  if (c.offset > file_size || c.size > file_size - c.offset || c.raw_size > kMaxBagChunkBytes) return false;
+  std::string packed(c.size, '\0'), raw;
+  if (!read(c.offset, c.size, reinterpret_cast<std::uint8_t*>(packed.data())) ||
+      !decompress(c.compression, reinterpret_cast<const std::uint8_t*>(packed.data()), packed.size(), c.raw_size, raw))
+    return false;
+  if (m.offset > raw.size() || m.size > raw.size() - m.offset) return false;
+  out = raw.substr(std::size_t(m.offset), m.size);
+  return true;
+}
+
 class Scanner {
  public:
   Scanner(ReadAt read, std::uint64_t size, std::string topic, std::uint64_t every)
-      : read_(std::move(read)), size_(size), topic_(std::move(topic)), every_(every ? every : 1) {}
+      : file_(std::move(read)), read_(&file_), size_(size), topic_(std::move(topic)), every_(every ? every : 1) {}
 
   BagContents run() {
     std::uint8_t magic[kMagic.size()];
-    if (size_ < kMagic.size() || !read_(0, kMagic.size(), magic) ||
+    if (size_ < kMagic.size() || !file_(0, kMagic.size(), magic) ||
         std::memcmp(magic, kMagic.data(), kMagic.size()) != 0)
       throw std::invalid_argument("not a ROS 1 bag (no \"#ROSBAG V2.0\" line)");
     try {
       records(kMagic.size(), size_, true);
-      if (!indexed_) out_.error = "the bag has no index: the recording was cut short (every message before its end is read)";
+      if (!indexed_)
+        out_.error = "the bag has no index: the recording was cut short (every message before its end is read)";
+      else if (chunk_infos_ < chunk_count_)
+        out_.error = "the index at the end holds " + std::to_string(chunk_infos_) + " of its " +
+                     std::to_string(chunk_count_) + " chunk records: the file was cut short (every message is read)";
     } catch (const std::runtime_error& e) {
       out_.error = e.what();
     }
@@ -79,6 +147,9 @@ class Scanner {
 
  private:
   [[noreturn]] void fail(std::uint64_t at, const std::string& problem) {
+    if (!chunk_.compression.empty())  // inside a chunk decompressed: where the chunk is, and where in it
+      throw std::runtime_error("byte " + std::to_string(at) + " of the " + chunk_.compression + " chunk at byte " +
+                               std::to_string(chunk_.offset) + ": " + problem);
     throw std::runtime_error("byte " + std::to_string(at) + ": " + problem);
   }
 
@@ -118,16 +189,49 @@ class Scanner {
         if (!index_pos || index_pos->size() != 8) fail(start, "a bag header without index_pos");
         const std::uint64_t pos = le64(reinterpret_cast<const std::uint8_t*>(index_pos->data()));
         indexed_ = pos != 0 && pos <= size_;
+        const std::string* chunks = field(f, "chunk_count");
+        chunk_count_ = chunks && chunks->size() == 4 ? le32(reinterpret_cast<const std::uint8_t*>(chunks->data())) : 0;
         break;
       }
       case op_chunk: {
         const std::string* compression = field(f, "compression");
         if (!compression) fail(start, "a chunk without its compression");
-        if (*compression != "none")
-          fail(start, "a " + *compression + "-compressed chunk; geograsp reads uncompressed bags (rosbag decompress " +
-                          "writes one)");
-        records(data_at, data_at + data_len, false);
-        if (cut) fail(data_at + data_len, "the file ends inside a chunk (truncated)");
+        if (*compression == "none") {
+          records(data_at, data_at + data_len, false);
+          if (cut) fail(data_at + data_len, "the file ends inside a chunk (truncated)");
+          break;
+        }
+        if (*compression != "lz4" && *compression != "bz2")
+          fail(start, "a chunk compressed with " + *compression + " (geograsp reads none, lz4 and bz2)");
+        if (cut) fail(data_at + data_len, "the file ends inside a " + *compression + " chunk (truncated)");
+        const std::string* size = field(f, "size");
+        if (!size || size->size() != 4) fail(start, "a chunk without its size");
+        BagChunk chunk{*compression, data_at, std::uint32_t(data_len),
+                       le32(reinterpret_cast<const std::uint8_t*>(size->data()))};
+        if (chunk.raw_size > kMaxBagChunkBytes || data_len > kMaxBagChunkBytes)
+          fail(start, "a chunk of " + std::to_string(chunk.raw_size) + " bytes decompressed, more than " +
+                          std::to_string(kMaxBagChunkBytes));
+        std::string packed(std::size_t(data_len), '\0'), raw;
+        bytes(data_at, std::size_t(data_len), packed);
+        if (!decompress(chunk.compression, reinterpret_cast<const std::uint8_t*>(packed.data()), packed.size(),
+                        chunk.raw_size, raw))
+          fail(start, "a " + chunk.compression + " chunk that does not decompress to its " +
+                          std::to_string(chunk.raw_size) + " bytes (damaged?)");
+        // Its records, read from the decompressed bytes.
+        const ReadAt in_chunk = [&raw](std::uint64_t o, std::size_t n, std::uint8_t* out) {
+          if (o > raw.size() || n > raw.size() - o) return false;
+          std::memcpy(out, raw.data() + o, n);
+          return true;
+        };
+        read_ = &in_chunk;
+        chunk_ = chunk;
+        try {
+          records(0, raw.size(), false);
+        } catch (...) {
+          read_ = &file_, chunk_ = {};
+          throw;
+        }
+        read_ = &file_, chunk_ = {};
         break;
       }
       case op_connection: {
@@ -160,11 +264,14 @@ class Scanner {
         m.index = index;
         m.offset = data_at;
         m.size = std::uint32_t(data_len);
+        m.chunk = chunk_;
         out_.messages.push_back(std::move(m));
         break;
       }
-      case op_index:
       case op_chunk_info:
+        ++chunk_infos_;
+        break;
+      case op_index:
         break;
       default:
         fail(start, "a record of unknown op " + std::to_string(int(op)));
@@ -172,22 +279,25 @@ class Scanner {
   }
 
   std::string past(std::uint64_t end) const {
-    return end == size_ ? "the end of the file (truncated)" : "the end of its chunk";
+    return end == size_ && chunk_.compression.empty() ? "the end of the file (truncated)" : "the end of its chunk";
   }
   std::uint32_t u32(std::uint64_t at, std::uint64_t end, const char* what) {
     std::uint8_t b[4];
-    if (end - at < 4 || !read_(at, 4, b)) fail(at, std::string("the file ends inside ") + what + " (truncated)");
+    if (end - at < 4 || !(*read_)(at, 4, b)) fail(at, std::string("the file ends inside ") + what + " (truncated)");
     return le32(b);
   }
   void bytes(std::uint64_t at, std::size_t n, std::string& out) {
-    if (!read_(at, n, reinterpret_cast<std::uint8_t*>(out.data()))) fail(at, "cannot read (truncated?)");
+    if (!(*read_)(at, n, reinterpret_cast<std::uint8_t*>(out.data()))) fail(at, "cannot read (truncated?)");
   }
 
-  ReadAt read_;
+  ReadAt file_;
+  const ReadAt* read_;  // the file, or the chunk being read decompressed
+  BagChunk chunk_;      // that chunk (none: the file)
   std::uint64_t size_;
   std::string topic_;
   std::uint64_t every_;
   bool indexed_ = false;
+  std::uint32_t chunk_count_ = 0, chunk_infos_ = 0;  // the bag header's count, and the index's records seen
   std::map<std::uint32_t, std::string> connections_;
   std::map<std::string, std::uint64_t> counts_;
   BagContents out_;
@@ -236,6 +346,14 @@ BagContents scan_bag_bytes(std::string_view bytes, const std::string& topic, std
   };
   return Scanner(read, bytes.size(), topic, every).run();
 }
+bool bag_message_bytes(std::string_view bytes, const BagMessage& m, std::string& out) {
+  const ReadAt read = [&](std::uint64_t offset, std::size_t n, std::uint8_t* o) {
+    if (offset > bytes.size() || n > bytes.size() - offset) return false;
+    std::memcpy(o, bytes.data() + offset, n);
+    return true;
+  };
+  return message_bytes(read, bytes.size(), m, out);
+}
 }  // namespace detail
 
 bool is_bag_file(const std::string& path) {
@@ -267,11 +385,12 @@ std::string read_bag_message(const std::string& path, const BagMessage& m, const
     throw InputError(path, "message " + std::to_string(m.index) + " on " + m.topic + " has " + std::to_string(m.size) +
                                " bytes, more than a cloud within input.max_points may hold");
   const File file(path);
-  if (m.offset > file.size() || m.size > file.size() - m.offset)
-    throw InputError(path, "message " + std::to_string(m.index) + " on " + m.topic + " lies beyond the end of the file");
-  std::string bytes(m.size, '\0');
-  if (!file.read(m.offset, m.size, reinterpret_cast<std::uint8_t*>(bytes.data())))
-    throw InputError(path, "cannot read message " + std::to_string(m.index) + " on " + m.topic);
+  std::string bytes;
+  if (!message_bytes([&](std::uint64_t o, std::size_t n, std::uint8_t* out) { return file.read(o, n, out); },
+                     file.size(), m, bytes))
+    throw InputError(path, "cannot read message " + std::to_string(m.index) + " on " + m.topic +
+                               (m.chunk.compression.empty() ? "" : " from its " + m.chunk.compression + " chunk") +
+                               " (the file changed since it was scanned?)");
   return bytes;
 }
 

@@ -174,8 +174,8 @@ class BagMessage:
 
 
 def read_bag(path, topic: str, every: int = 1) -> Iterator[Tuple[BagMessage, Cloud]]:
-    """The PointCloud2 messages on ``topic`` of a ROS 1 bag (format 2.0, uncompressed
-    chunks), every ``every``-th from the first, as (BagMessage, Cloud) in file order;
+    """The PointCloud2 messages on ``topic`` of a ROS 1 bag (format 2.0; chunks
+    uncompressed, lz4 or bz2), every ``every``-th from the first, as (BagMessage, Cloud) in file order;
     no ROS needed (``geograsp-cli batch BAG --topic T`` reads them the same way). The
     bag is read from its start, never through its index: a bag cut short gives every
     message before the cut, then raises :class:`InputError` saying where it stopped.

@@ -203,6 +203,7 @@ PYBIND11_MODULE(_geograsp, m) {
       py::dict d;
       d["topic"] = m.topic, d["index"] = m.index, d["bag_sec"] = m.stamp_sec, d["bag_nsec"] = m.stamp_nsec;
       d["offset"] = m.offset, d["size"] = m.size;
+      d["chunk"] = py::make_tuple(m.chunk.compression, m.chunk.offset, m.chunk.size, m.chunk.raw_size);
       messages.append(d);
     }
     py::dict out;
@@ -213,6 +214,8 @@ PYBIND11_MODULE(_geograsp, m) {
     geograsp::BagMessage m;
     m.topic = d["topic"].cast<std::string>(), m.index = d["index"].cast<std::uint64_t>();
     m.offset = d["offset"].cast<std::uint64_t>(), m.size = d["size"].cast<std::uint32_t>();
+    const auto chunk = d["chunk"].cast<std::tuple<std::string, std::uint64_t, std::uint32_t, std::uint32_t>>();
+    m.chunk = {std::get<0>(chunk), std::get<1>(chunk), std::get<2>(chunk), std::get<3>(chunk)};
     geograsp::BagCloud c;
     {
       py::gil_scoped_release release;

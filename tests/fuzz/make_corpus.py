@@ -220,6 +220,10 @@ def ros_corpus():
     bag = open(os.path.join(root, "tests", "io", "data", "three_clouds.bag"), "rb").read()
     put("rosbag", "three_clouds", bag)
     put("rosbag", "three_clouds_cut", bag[:len(bag) // 2])
+    for kind in ("lz4", "bz2"):
+        packed = open(os.path.join(root, "tests", "io", "data", "three_clouds_%s.bag" % kind), "rb").read()
+        put("rosbag", "three_clouds_" + kind, packed)
+        put("rosbag", "three_clouds_%s_cut" % kind, packed[:len(packed) // 2])
 
 
 if __name__ == "__main__":

@@ -390,8 +390,10 @@ void rosbag(const std::uint8_t* data, std::size_t size) {
     return;  // no bag
   }
   for (const geograsp::BagMessage& m : bag.messages) {
-    require(m.offset <= size && m.size <= size - m.offset, "a message outside the file");
-    pointcloud2(data + m.offset, m.size);
+    std::string message;
+    require(geograsp::detail::bag_message_bytes(bytes, m, message), "a listed message that cannot be read");
+    require(message.size() == m.size, "a message of another size than listed");
+    pointcloud2(reinterpret_cast<const std::uint8_t*>(message.data()), message.size());
   }
 }
 

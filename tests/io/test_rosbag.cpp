@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <set>
 
 #include "eval/batch.hpp"
 #include "geograsp/errors.hpp"
@@ -116,6 +117,51 @@ TEST_CASE("a bag cut at any byte gives the messages before the cut, then says wh
     std::string bad = bytes;
     bad[at] = char(bad[at] ^ 0x5a);
     CHECK_NOTHROW(detail::scan_bag_bytes(bad, "/cloud", 1));
+  }
+}
+
+TEST_CASE("lz4 and bz2 bags give the same messages, and a cut or damaged chunk stops the reading", "[io][rosbag][bad-input]") {
+  const BagContents plain = scan_bag(kBag, "/cloud");
+  for (const char* kind : {"lz4", "bz2"}) {
+    INFO(kind);
+    const std::string path = source_path(std::string("tests/io/data/three_clouds_") + kind + ".bag");
+    const BagContents bag = scan_bag(path, "/cloud");
+    CHECK(bag.error.empty());
+    REQUIRE(bag.messages.size() == 3);
+    std::set<std::uint64_t> chunks;
+    for (std::size_t m = 0; m < 3; ++m) {
+      CHECK(bag.messages[m].chunk.compression == kind);
+      chunks.insert(bag.messages[m].chunk.offset);
+      CHECK(read_bag_message(path, bag.messages[m]) == read_bag_message(kBag, plain.messages[m]));
+      CHECK(read_bag_cloud(path, bag.messages[m]).loaded.cloud.points[7] ==
+            read_bag_cloud(kBag, plain.messages[m]).loaded.cloud.points[7]);
+    }
+    CHECK(chunks.size() == 3);  // a chunk each (make_bag.py)
+    // Cut anywhere: a prefix of the messages, each readable, and an error.
+    const std::string bytes = read_bytes(path);
+    std::size_t prev = 0;
+    for (std::size_t n = 13; n < bytes.size(); n += 11) {
+      const std::string cut = bytes.substr(0, n);
+      const BagContents b = detail::scan_bag_bytes(cut, "/cloud", 1);
+      CHECK_FALSE(b.error.empty());
+      CHECK(b.messages.size() >= prev);
+      prev = b.messages.size();
+      for (const BagMessage& m : b.messages) {
+        std::string got;
+        CHECK(detail::bag_message_bytes(cut, m, got));
+        CHECK(got.size() == m.size);
+      }
+    }
+    CHECK(prev == 3);
+    // A flipped byte inside the first chunk's data: it does not decompress, or decompresses to
+    // what a scan can still judge; never a crash.
+    const std::uint64_t first = bag.messages[0].chunk.offset;
+    for (std::uint64_t at = first; at < first + bag.messages[0].chunk.size; at += 5) {
+      std::string bad = bytes;
+      bad[at] = char(bad[at] ^ 0x41);
+      const BagContents b = detail::scan_bag_bytes(bad, "/cloud", 1);
+      if (b.messages.size() < 3) CHECK_FALSE(b.error.empty());
+    }
   }
 }
 

@@ -3,8 +3,9 @@
 
   test_bag.py CLI SOURCE_DIR
 
-Writes a bag of bundled clouds with the rosbag API (write_bag.py: padded float32
-points, read in place), and one with float64 points in another field order
+Writes bags of bundled clouds with the rosbag API (write_bag.py: padded float32
+points, read in place; uncompressed and lz4), and with float64 points in another field order
+(uncompressed and bz2)
 (copied; clouds without a VIEWPOINT: a message has none, TF gives its frame); `batch BAG --topic T` must give each message the record `batch` gives
 its PCD file, but for input; --every 2, -j 2, --resume and --shard work on
 messages; a bag cut short gives the messages before the cut, then an error
@@ -45,18 +46,19 @@ def strip(record):
     return r
 
 
-def write(name, layout):
+def write(name, layout, compression="none"):
     path = os.path.join(tmp, name)
     subprocess.run([sys.executable, os.path.join(here, "write_bag.py"), path, "/camera/depth/points",
-                    "--layout", layout, *clouds], check=True, stdout=subprocess.DEVNULL)
+                    "--layout", layout, "--compression", compression, *clouds], check=True, stdout=subprocess.DEVNULL)
     return path
 
 
 status, files, _ = batch(*clouds)
 check(status == 0 and len(files) == len(clouds), "batch on the PCD files")
 by_index = {r["index"]: r for r in files}
-for layout in ("padded", "float64"):
-    bag = write(layout + ".bag", layout)
+for layout, compression in (("padded", "none"), ("float64", "none"), ("padded", "lz4"), ("float64", "bz2")):
+    bag = write("%s_%s.bag" % (layout, compression), layout, compression)
+    layout = "%s/%s" % (layout, compression)
     status, recs, err = batch(bag, "--topic", "/camera/depth/points", "-j", "2")
     check(status == 0 and len(recs) == len(clouds), "%s: one record per message (%s)" % (layout, err.strip()))
     for r in recs:
@@ -66,7 +68,7 @@ for layout in ("padded", "float64"):
         check(r["input"]["topic"] == "/camera/depth/points" and r["input"]["stamp"]["sec"] == 1000 + i and
               r["input"]["path"] == bag, "%s: message %d's input names the bag, topic and stamp" % (layout, i))
 
-bag = os.path.join(tmp, "padded.bag")
+bag = os.path.join(tmp, "padded_none.bag")
 status, recs, _ = batch(bag, "--topic", "/camera/depth/points", "--every", "2")
 check(sorted(r["input"]["message_index"] for r in recs) == [0, 2], "--every 2: messages 0 and 2")
 status, recs, err = batch(bag)

@@ -3,7 +3,7 @@
 one sensor_msgs/PointCloud2 message each, on one topic. The tests read it back
 with `geograsp-cli batch BAG --topic T`.
 
-  write_bag.py OUT.bag TOPIC [--layout padded|float64|bigendian] CLOUD...
+  write_bag.py OUT.bag TOPIC [--layout padded|float64|bigendian] [--compression none|lz4|bz2] CLOUD...
 
 Layouts: padded (x, y, z float32 in a 16-byte point, as PCL publishes them: read
 in place), float64 (x, y, z as float64 behind an rgb field: copied), bigendian.
@@ -65,8 +65,9 @@ def main():
     ap.add_argument("clouds", nargs="+")
     ap.add_argument("--layout", default="padded", choices=["padded", "float64", "bigendian"])
     ap.add_argument("--frame-id", default="camera_depth_optical_frame")
+    ap.add_argument("--compression", default="none", choices=["none", "lz4", "bz2"])
     a = ap.parse_args()
-    with rosbag.Bag(a.out, "w") as bag:
+    with rosbag.Bag(a.out, "w", compression=a.compression) as bag:
         for i, path in enumerate(a.clouds):
             stamp = rospy.Time(1000 + i, 250)
             bag.write(a.topic, message(geograsp.read_cloud(path), a.layout, stamp, a.frame_id), t=stamp)

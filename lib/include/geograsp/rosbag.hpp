@@ -13,14 +13,27 @@
 
 namespace geograsp {
 
+/// A compressed chunk of a bag: its data in the file, and its size decompressed.
+struct BagChunk {
+  std::string compression;  ///< "lz4" or "bz2"; empty: the message lies uncompressed in the file
+  std::uint64_t offset = 0;
+  std::uint32_t size = 0, raw_size = 0;
+};
+
 /// One message of a bag: where its bytes are, and what it is.
 struct BagMessage {
   std::string topic;
   std::uint32_t stamp_sec = 0, stamp_nsec = 0;  ///< the record's receive time
   std::uint64_t index = 0;                      ///< its position among its topic's messages, from 0
-  std::uint64_t offset = 0;                     ///< its serialized bytes: file offset and size
+  /// Its serialized bytes: offset and size in the file, or in `chunk` decompressed.
+  std::uint64_t offset = 0;
   std::uint32_t size = 0;
+  BagChunk chunk;
 };
+
+/// A chunk decompressed is at most this large (rosbag writes chunks of 768 kB, a
+/// chunk holding one large cloud is that cloud's size): a larger claim is an error.
+inline constexpr std::uint32_t kMaxBagChunkBytes = 1u << 28;
 
 struct BagContents {
   std::vector<BagMessage> messages;           ///< those asked for, in file order
@@ -34,13 +47,14 @@ struct BagContents {
 bool is_bag_file(const std::string& path);
 
 /// The messages on `topic` (every `every`-th one, from its first), read
-/// without the bag's index. Uncompressed chunks only: a bz2 or lz4 chunk stops
-/// the reading with an error that says so. Throws InputError when the file
-/// cannot be opened or is no bag.
+/// without the bag's index; chunks uncompressed, lz4 (liblz4's frame format, as
+/// rosbag writes it) or bz2 (libbz2), each decompressed as it is read (one at a
+/// time in memory). Throws InputError when the file cannot be opened or is no bag.
 BagContents scan_bag(const std::string& path, const std::string& topic, std::uint64_t every = 1);
 
-/// One message's serialized bytes (its offset and size from scan_bag), at most
-/// as many as a cloud file within `limits` may hold. Throws InputError.
+/// One message's serialized bytes (where scan_bag found them; its chunk
+/// decompressed again when it has one), at most as many as a cloud file within
+/// `limits` may hold. Throws InputError.
 std::string read_bag_message(const std::string& path, const BagMessage& message, const ReadLimits& limits = {});
 
 /// One sensor_msgs/PointCloud2 message of a bag as a cloud (format
