@@ -113,6 +113,21 @@ def make_settings(geograsp, pairs, config=None):
     return settings
 
 
+def labelled_scenes(geograsp, folder, failed):
+    """(file name, path, cloud) of each PCD or PLY file in `folder` with a label field, sorted by
+    name; a file that cannot be read is named on stderr and appended to `failed`."""
+    for name in sorted(f for f in os.listdir(folder) if f.lower().endswith((".pcd", ".ply"))):
+        path = os.path.join(folder, name)
+        try:
+            cloud = geograsp.read_cloud(path)
+        except (geograsp.Error, OSError, ValueError) as e:
+            print(f"segmentation_eval: {path}: {e}", file=sys.stderr)
+            failed.append(path)
+            continue
+        if cloud.labels is not None:
+            yield name, path, cloud
+
+
 def summary_line(total, scenes, clusters_ms, seconds, min_iou):
     n = max(total["objects"], 1)
     return (f"{scenes} scenes, {total['objects']} labelled objects: matched {total['matched']} "
@@ -169,23 +184,14 @@ def main() -> int:
     if not os.path.isdir(a.folder):
         print(f"segmentation_eval: {a.folder}: not a folder", file=sys.stderr)
         return 2
-    files = sorted(f for f in os.listdir(a.folder) if f.lower().endswith((".pcd", ".ply")))
     keys = ("objects", "matched", "merged", "split", "missed", "predicted")
     total = {m: dict.fromkeys(keys, 0) for m in methods}
     seconds = dict.fromkeys(methods, 0.0)
     clusters_ms = dict.fromkeys(methods, 0.0)
     scenes = {m: [] for m in methods}
+    unread = []
     failed = 0
-    for name in files:
-        path = os.path.join(a.folder, name)
-        try:
-            cloud = geograsp.read_cloud(path)
-        except (geograsp.Error, OSError, ValueError) as e:
-            print(f"segmentation_eval: {path}: {e}", file=sys.stderr)
-            failed += 1
-            continue
-        if cloud.labels is None:
-            continue
+    for name, path, cloud in labelled_scenes(geograsp, a.folder, unread):
         if a.every > 1:
             if not cloud.organized:
                 print(f"segmentation_eval: {path}: not organized; --every needs rows and columns, skipped",
@@ -238,7 +244,7 @@ def main() -> int:
             doc["methods"] = {m: block(m) for m in methods}
         with open(a.json, "w") as f:
             json.dump(doc, f, indent=1)
-    return 1 if failed else 0
+    return 1 if failed or unread else 0
 
 
 DEFAULT_GRID = ["table.distance_threshold_m=0.004,0.006,0.008", "cluster.concavity_rad=0.35,0.5,0.65",
@@ -264,28 +270,18 @@ def cross_validate(a) -> int:
     except ValueError as e:
         print(f"segmentation_eval: {e}", file=sys.stderr)
         return 2
-    def value_of(key):
-        return base[key]
-
     # The combination equal to the configured values wins ties (else the first listed).
     def distance(c):
-        return sum(abs(float(v) - float(value_of(k))) / max(abs(float(value_of(k))), 1e-9) for k, v in c)
+        return sum(abs(float(v) - float(base[k])) / max(abs(float(base[k])), 1e-9) for k, v in c)
     preference = sorted(range(len(combos)), key=lambda i: (distance(combos[i]), i))
     rank = {i: r for r, i in enumerate(preference)}
-    files = sorted(f for f in os.listdir(a.folder) if f.lower().endswith((".pcd", ".ply")))
+    if not os.path.isdir(a.folder):
+        print(f"segmentation_eval: {a.folder}: not a folder", file=sys.stderr)
+        return 2
     counts = []  # per scene: (objects, [matched per combination], matched with the configured values)
     names = []
-    failed = 0
-    for name in files:
-        path = os.path.join(a.folder, name)
-        try:
-            cloud = geograsp.read_cloud(path)
-        except (geograsp.Error, OSError, ValueError) as e:
-            print(f"segmentation_eval: {path}: {e}", file=sys.stderr)
-            failed += 1
-            continue
-        if cloud.labels is None:
-            continue
+    failed = []
+    for name, path, cloud in labelled_scenes(geograsp, a.folder, failed):
         row, objects = [], 0
         for s in settings + [base]:
             c = score_scene(cloud.labels, geograsp.compute_grasps(cloud, settings=s).labels, a.min_iou,

@@ -61,12 +61,7 @@ void load_lccp() {
 geograsp::Settings load_settings(const SettingsOptions& opt) {
   geograsp::Settings settings;
   for (const std::string& file : opt.configs) geograsp::apply_config_file(settings, file);
-  if (!opt.hand.empty()) {
-    if (opt.hand.find(".json") != std::string::npos)
-      geograsp::apply_config_file(settings, opt.hand);
-    else
-      geograsp::apply_override(settings, "hand.profile=" + opt.hand);
-  }
+  if (!opt.hand.empty()) geograsp::apply_hand(settings, opt.hand);
   if (!opt.arm.empty()) geograsp::apply_override(settings, "arm.model=" + opt.arm);
   if (!opt.truth.empty()) settings.truth.file = opt.truth;  // a path may hold '='
   for (const std::string& kv : opt.overrides) geograsp::apply_override(settings, kv);

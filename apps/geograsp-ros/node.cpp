@@ -41,12 +41,7 @@ geograsp::Settings settings_from(const ros::NodeHandle& pnh) {
   if (pnh.getParam("camera_frame", camera_frame) && !camera_frame.empty()) s.input.T_zup_camera = stand_in;
   std::string config, hand, arm;
   if (pnh.getParam("config", config) && !config.empty()) geograsp::apply_config_file(s, config);
-  if (pnh.getParam("hand", hand) && !hand.empty()) {
-    if (hand.find(".json") != std::string::npos)
-      geograsp::apply_config_file(s, hand);
-    else
-      geograsp::apply_override(s, "hand.profile=" + hand, "~hand");
-  }
+  if (pnh.getParam("hand", hand) && !hand.empty()) geograsp::apply_hand(s, hand, "~hand");
   if (pnh.getParam("arm", arm) && !arm.empty()) geograsp::apply_override(s, "arm.model=" + arm, "~arm");
   std::vector<std::string> sets;
   std::string one;

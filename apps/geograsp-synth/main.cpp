@@ -154,19 +154,25 @@ Camera clutter_camera() {
   return side_camera({0, 0.02, 0.04}, 0.85, 45 * kPi / 180);
 }
 
+// Scene i of a rendered tabletop set (clutter, stacks): seen as the clutter set
+// is, cropped to its objects, written as PREFIX_iii with its truth file.
+void write_tabletop(const Options& o, const char* prefix, int i, const std::vector<Placed>& placed,
+                    std::uint64_t sensor_salt) {
+  const Table table;
+  Camera cam = clutter_camera();
+  const Sensor sensor = sensor_of(o, sensor_salt);
+  const Cloud cloud = crop_to_objects(render_scene(cam, placed, table, sensor), cam, 30, 25);
+  char name[48];
+  std::snprintf(name, sizeof name, "%s_%03d", prefix, i);
+  write(o.out, name, cam, cloud, placed, table, sensor, o.meshes);
+}
+
 int clutter(const Options& o) {
   const std::vector<ObjectModel> cat = catalogue(o.meshes);
-  const Table table;
   int touching = 0, objects_n = 0;
   for (int i = 0; i < o.count; ++i) {
     const std::vector<Placed> placed = clutter_scene(cat, o.seed * 1000003u + std::uint64_t(i));
-    Camera cam = clutter_camera();
-    const Sensor sensor = sensor_of(o, 5000 + std::uint64_t(i));
-    const Cloud full = render_scene(cam, placed, table, sensor);
-    const Cloud cloud = crop_to_objects(full, cam, 30, 25);
-    char name[32];
-    std::snprintf(name, sizeof name, "clutter_%03d", i);
-    write(o.out, name, cam, cloud, placed, table, sensor, o.meshes);
+    write_tabletop(o, "clutter", i, placed, 5000 + std::uint64_t(i));
     objects_n += int(placed.size());
     for (std::size_t a = 0; a < placed.size(); ++a) {
       bool near = false;
@@ -185,24 +191,16 @@ int clutter(const Options& o) {
 // and 0-2 objects alone, seen as the clutter set is; each object its own label.
 int stacks(const Options& o) {
   const std::vector<ObjectModel> cat = catalogue(o.meshes);
-  const Table table;
   int objects_n = 0, stacked = 0;
   for (int i = 0; i < o.count; ++i) {
     const std::vector<Placed> placed = stack_scene(cat, o.seed * 1000003u + std::uint64_t(i));
-    Camera cam = clutter_camera();
-    const Sensor sensor = sensor_of(o, 7000 + std::uint64_t(i));
-    const Cloud cloud = crop_to_objects(render_scene(cam, placed, table, sensor), cam, 30, 25);
-    char name[32];
-    std::snprintf(name, sizeof name, "stacks_%03d", i);
-    write(o.out, name, cam, cloud, placed, table, sensor, o.meshes);
+    write_tabletop(o, "stacks", i, placed, 7000 + std::uint64_t(i));
     objects_n += int(placed.size());
-    for (const Placed& p : placed) stacked += p.T_world_object.translation().z() > 0 &&
-                                              [&] {  // lifted off the table: resting on another
-                                                double low = 1e9;
-                                                for (const auto& s : surface_samples(*p.model))
-                                                  low = std::min(low, (p.T_world_object * s).z());
-                                                return low > 0.001;
-                                              }();
+    for (const Placed& p : placed) {  // lifted off the table: resting on another
+      double low = 1e9;
+      for (const Vector3d& s : surface_samples(*p.model)) low = std::min(low, (p.T_world_object * s).z());
+      stacked += low > 0.001;
+    }
   }
   std::printf("%d scenes in %s: %d objects, %d of them on another\n", o.count, o.out.c_str(), objects_n, stacked);
   return 0;

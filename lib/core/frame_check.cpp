@@ -36,22 +36,23 @@ std::string zup_frame_evidence(const std::vector<Vec3>& points, const std::vecto
 
   // The plane's own axes, for its observed extent.
   const Vec3 a = up.unitOrthogonal(), b = up.cross(a);
-  std::unordered_set<std::uint64_t> extent;
-  std::size_t above = 0, below = 0;
-  std::vector<std::uint32_t> over;
+  std::vector<float> us, vs;  // the points on it, in its axes
+  std::size_t below = 0;
+  std::vector<std::uint32_t> over;  // the points above it
   for (std::uint32_t i : candidates) {
     const Vec3& p = points[i];
     const float h = up.dot(p) + offset;
     if (std::abs(h) <= threshold_m)
-      extent.insert(cell_key(a.dot(p), b.dot(p)));
+      us.push_back(a.dot(p)), vs.push_back(b.dot(p));
     else if (h > 0)
-      ++above, over.push_back(i);
+      over.push_back(i);
     else
       ++below;
   }
   // A plane that was fitted to something: a tenth of the points, 50 at least (no fit leaves z = 0 in place).
-  const std::size_t on = candidates.size() - above - below;
+  const std::size_t on = us.size();
   if (on < kMinOnPlane || float(on) < kMinOnShare * float(candidates.size())) return {};
+  const std::size_t above = over.size();
   if (above + below == 0 || float(above) < kAboveShare * float(above + below)) return {};
   char why[200];
   if (std::abs(origin_height) <= kOriginInPlane_m) {
@@ -64,18 +65,15 @@ std::string zup_frame_evidence(const std::vector<Vec3>& points, const std::vecto
   if (origin_height > 0) return {};  // a sensor above the table, looking at it from there: a camera frame
   // Below it: an object's face seen head on from a camera (an object-only cloud) has the same
   // geometry; a table is larger than the faces of the objects a hand grasps.
-  std::vector<float> us, vs;
-  for (std::uint32_t i : candidates) {
-    const Vec3& p = points[i];
-    if (std::abs(up.dot(p) + offset) <= threshold_m) us.push_back(a.dot(p)), vs.push_back(b.dot(p));
-  }
-  const auto spread = [](std::vector<float>& x) {
+  const auto spread = [](std::vector<float> x) {
     std::nth_element(x.begin(), x.begin() + std::ptrdiff_t(x.size() / 20), x.end());
     const float lo = x[x.size() / 20];
     std::nth_element(x.begin(), x.begin() + std::ptrdiff_t(x.size() - 1 - x.size() / 20), x.end());
     return x[x.size() - 1 - x.size() / 20] - lo;
   };
   if (spread(us) < kMinTable_m || spread(vs) < kMinTable_m) return {};
+  std::unordered_set<std::uint64_t> extent;
+  for (std::size_t k = 0; k < us.size(); ++k) extent.insert(cell_key(us[k], vs[k]));
   // The origin below: do the rays from it to the points above pass through the plane where it was seen?
   const std::size_t step = std::max<std::size_t>(1, over.size() / kSamples);
   std::size_t followed = 0, through = 0;

@@ -137,9 +137,13 @@ void add_bag(const std::string& path, const BagSelection& bags, std::vector<Batc
 
 }  // namespace
 
-std::string BatchInput::key() const {
-  return bag ? path + "\n" + bag->topic + "\n" + std::to_string(bag->index) : path;
+namespace {
+std::string bag_message_key(const std::string& path, const std::string& topic, std::uint64_t index) {
+  return path + "\n" + topic + "\n" + std::to_string(index);
 }
+}  // namespace
+
+std::string BatchInput::key() const { return bag ? bag_message_key(path, bag->topic, bag->index) : path; }
 
 std::string record_key(const json& record) {
   const json& in = record.value("input", json::object());
@@ -147,7 +151,7 @@ std::string record_key(const json& record) {
   if (!in.contains("topic") || !in["topic"].is_string() || !in.contains("message_index") ||
       !in["message_index"].is_number_integer() || in["message_index"].get<std::int64_t>() < 0)
     return path;
-  return path + "\n" + in["topic"].get<std::string>() + "\n" + std::to_string(in["message_index"].get<std::uint64_t>());
+  return bag_message_key(path, in["topic"].get<std::string>(), in["message_index"].get<std::uint64_t>());
 }
 
 std::vector<BatchInput> expand_inputs(const std::vector<std::string>& args, const BagSelection& bags) {

@@ -36,6 +36,13 @@ void apply_override(Settings& s, const std::string& assignment, const std::strin
   validate(s);
 }
 
+void apply_hand(Settings& s, const std::string& name_or_file, const std::string& origin) {
+  if (name_or_file.find(".json") != std::string::npos)
+    apply_config_file(s, name_or_file);
+  else
+    apply_override(s, "hand.profile=" + name_or_file, origin);
+}
+
 json to_json(const Settings& s) { return detail::settings_to_json(s); }
 
 std::vector<ParamRow> describe_params() {

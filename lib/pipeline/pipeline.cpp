@@ -324,6 +324,7 @@ SceneResult compute_grasps(const Cloud& cloud, const CameraFrame& frame, const S
   return compute_grasps(view_of(cloud), frame, settings);
 }
 
+namespace {
 // A cloud read as seen from its origin that cannot have been (core/frame_check.hpp):
 // a z-up frame without its camera pose. Its whole scene would be one object.
 void refuse_zup_cloud(const std::vector<Vec3>& pts, const std::vector<std::uint32_t>& cropped, const TableFit& table,
@@ -334,6 +335,7 @@ void refuse_zup_cloud(const std::vector<Vec3>& pts, const std::vector<std::uint3
                       "): set input.frame=zup and input.T_zup_camera, the camera pose in that frame (config/haf-zup.json "
                       "is one; scripts/fit_camera_pose.py fits one to an organized cloud)");
 }
+}  // namespace
 
 SceneResult compute_grasps(const PointsView& cloud, const CameraFrame& frame, const Settings& requested) {
   // A hand profile assigned by name in C++ brings its values, as --set does.

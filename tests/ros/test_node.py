@@ -78,13 +78,15 @@ try:
     def T_of(matrix):
         return np.array(matrix, dtype=float)
 
+    def rotation_of(w, x, y, z):
+        return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                         [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                         [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+
     def matrix_of_pose(p):
-        x, y, z, w = p.orientation.x, p.orientation.y, p.orientation.z, p.orientation.w
-        R = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-                      [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-                      [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+        q = p.orientation
         T = np.eye(4)
-        T[:3, :3], T[:3, 3] = R, [p.position.x, p.position.y, p.position.z]
+        T[:3, :3], T[:3, 3] = rotation_of(q.w, q.x, q.y, q.z), [p.position.x, p.position.y, p.position.z]
         return T
 
     def palm_poses(doc):
@@ -99,12 +101,8 @@ try:
 
     def rigid(T):
         """T with its rotation made exactly that of a unit quaternion (as TF carries it)."""
-        w, x, y, z = quaternion_of(T[:3, :3])
         out = np.eye(4)
-        out[:3, :3] = [[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-                       [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-                       [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]]
-        out[:3, 3] = T[:3, 3]
+        out[:3, :3], out[:3, 3] = rotation_of(*quaternion_of(T[:3, :3])), T[:3, 3]
         return out
 
     def static_tf(parent, child, T):

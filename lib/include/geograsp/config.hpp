@@ -20,6 +20,11 @@ void apply_config_file(Settings& settings, const std::string& path);
 /// `origin` starts error messages ("--set: unknown key ...").
 void apply_override(Settings& settings, const std::string& assignment, const std::string& origin = "--set");
 
+/// A hand given by name (hand.profile=NAME: "allegro-left", "robotiq-2f-85", ...) or
+/// as a profile file (a name with ".json": config/hands/*.json), as the CLI's --hand
+/// and the ROS node's ~hand take it. `origin` starts error messages.
+void apply_hand(Settings& settings, const std::string& name_or_file, const std::string& origin = "--set");
+
 /// Every value, nested by section, as config/default.json holds it.
 nlohmann::json to_json(const Settings& settings);
 
