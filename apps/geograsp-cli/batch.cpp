@@ -286,6 +286,10 @@ int run_batch(const BatchOptions& opt) {
           bag_input["stamp"] = {{"sec", c.stamp_sec}, {"nsec", c.stamp_nsec}};
           return std::move(c.loaded);
         });
+        // The line on stderr names the message, also for a problem the method found (not the reader).
+        const std::string where = in.path + ": message " + std::to_string(m.index) + " on " + m.topic;
+        if (run.failed && run.error.rfind(where, 0) != 0 && run.error.rfind(in.path + ": ", 0) == 0)
+          run.error = where + run.error.substr(in.path.size());
       } else {
         run = run_cloud(in.path, settings, outputs, extend);
       }

@@ -30,7 +30,7 @@ CloudOutcome process(const CloudJob& job, const Prepare& prepare) {
     const auto* input = dynamic_cast<const geograsp::InputError*>(&e);
     out.result.reset();
     out.points.reset();
-    out.error = e.what();
+    out.error = input ? std::string(e.what()) : job.topic + ": " + e.what();  // one line naming the topic
     out.document = geograsp::error_json(job.topic, input && input->path() == job.topic ? input->problem() : e.what());
   } catch (const std::bad_alloc&) {
     out.result.reset();

@@ -75,6 +75,16 @@ status, recs, err = batch(bag)
 check(status != 0 and "needs --topic" in err and "/camera/depth/points" in err,
       "a bag without --topic: an error that lists its cloud topics")
 
+# A message the method refuses (a z-up cloud without its camera pose): its error line names the message.
+zup = os.path.join(tmp, "zup.bag")
+subprocess.run([sys.executable, os.path.join(here, "write_bag.py"), zup, "/camera/depth/points", clouds[1],
+                os.path.join(src, "data", "samples", "real", "haf_table1_zup.pcd")], check=True, stdout=subprocess.DEVNULL)
+status, recs, err = batch(zup, "--topic", "/camera/depth/points")
+check(status == 1 and "zup.bag: message 1 on /camera/depth/points: the cloud is in a z-up frame" in err,
+      "a message the method refuses: exit 1, its line names the bag and the message")
+check(sorted(("error" in r, r["input"].get("message_index")) for r in recs) == [(False, 0), (True, 1)],
+      "a message the method refuses: its own error record, the other message's record whole")
+
 # --shard 1/2 then --resume with everything: the rest only.
 out = os.path.join(tmp, "resume.jsonl")
 subprocess.run([cli, "batch", bag, "--topic", "/camera/depth/points", "--shard", "1/2", "-o", out, "-q",

@@ -64,6 +64,12 @@ TEST_CASE("the node's core gives the CLI's document for a message, an error docu
     throw geograsp::InputError("/cloud", "no transform from camera to base_link");
   });
   CHECK(tf.document["error"] == "no transform from camera to base_link");
+  // A problem the method finds (not the message's layout) names the topic too.
+  const CloudOutcome refused = process(job_of(milk, "/cloud"), [](const CloudJob&) -> Prepared {
+    throw geograsp::ConfigError("input.T_zup_camera is required");
+  });
+  CHECK(refused.error == "/cloud: input.T_zup_camera is required");
+  CHECK(refused.document["error"] == "input.T_zup_camera is required");
 }
 
 TEST_CASE("the node's core: a cloud that arrives while one waits replaces it, and is counted", "[ros]") {
