@@ -230,6 +230,14 @@ ObjectResult grasp_object(const std::vector<Vec3>& raw, const Vec3& table_normal
       o.initial_points = line.contacts;
       o.object_width_m = double((line.contacts[1] - line.contacts[0]).norm());
       for (const CentreLine& l : found) o.grasps.push_back(line_grasp(l, gamma, s));
+      // Ours (grasp.level_lines): then the lines of level slices through the centre, for the hand that
+      // clears the scene when none across the axis does (a lying object held along it, or from above).
+      if (s.clearance && s.level_lines && std::abs(o.axis.axis.dot(table_normal)) < std::cos(s.line_max_tilt_rad)) {
+        const Plane level = cutting_plane(o.axis.centroid, table_normal);
+        for (const CentreLine& l : lines_near(pts, o.axis.centroid, table_normal, o.initial.direction, scene.table,
+                                              float(s.cutting_plane_distance_m), lines))
+          o.grasps.push_back(line_grasp(l, level, s));
+      }
       return finish(ObjectStatus::ok, "");
     }
     // No line fits the hand above the table: the paper's stages, with the completed method's filters.

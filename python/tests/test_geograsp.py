@@ -72,10 +72,10 @@ def test_objects_and_grasps_are_the_documents_numbers(osd33_result):
                           [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
             np.testing.assert_allclose(R, T[:3, :3], atol=1e-5)
             assert set(g.arm) == {"pregrasp", "grasp", "lift"}
-    # The bowl is too wide for the Allegro; of the other 7, those without a grasp are blocked: no grasp's
-    # hand clears their neighbours and the table (grasp.clearance).
+    # The bowl is too wide for the Allegro; of the other 7, any without a grasp is blocked: no grasp's
+    # hand clears its neighbours and the table (grasp.clearance; with grasp.level_lines all 7 have one).
     blocked = [o for o in osd33_result.objects if o.status == "blocked"]
-    assert blocked and with_grasp + len(blocked) == 7
+    assert with_grasp + len(blocked) == 7
     for o in blocked:
         assert not o.grasps and o.id in osd33_result.pick_order
         ids = {x.id for x in osd33_result.objects}

@@ -126,3 +126,37 @@ TEST_CASE("pick order: a box resting on another is picked before it", "[clutter]
     }
   CHECK(resting > 0);
 }
+
+TEST_CASE("level lines: objects no hand across the axis clears get one from a level slice", "[clutter][truth]") {
+  // The same scenes with grasp.level_lines off and on: the objects blocked without it and given a grasp
+  // with it are held along a level line (parallel to the table), and more objects succeed against the truth.
+  int unblocked = 0, succeeded[2] = {0, 0};
+  for (int k = 0; k < 12; ++k) {
+    test::Run runs[2] = {test::run_file(clutter(k), {"grasp.level_lines=false"}), test::run_file(clutter(k))};
+    const std::string truth = truth_path_for(clutter(k));
+    for (int on = 0; on < 2; ++on) {
+      const nlohmann::json t = score_against_truth(truth, runs[on].loaded.cloud, runs[on].result, runs[on].settings);
+      for (const auto& o : t["objects"]) succeeded[on] += o["success"].get<bool>();
+    }
+    const SceneResult &off = runs[0].result, &with = runs[1].result;
+    REQUIRE(off.objects.size() == with.objects.size());
+    for (std::size_t i = 0; i < off.objects.size(); ++i) {
+      INFO(clutter(k) << " object " << i);
+      if (off.objects[i].status != ObjectStatus::blocked) {
+        // An object some hand across its axis already cleared keeps that grasp.
+        CHECK(with.objects[i].status == off.objects[i].status);
+        if (!off.objects[i].grasps.empty() && !with.objects[i].grasps.empty())
+          CHECK(with.objects[i].grasps[0].contacts[0].isApprox(off.objects[i].grasps[0].contacts[0]));
+        continue;
+      }
+      if (with.objects[i].grasps.empty()) continue;
+      ++unblocked;
+      const Grasp& g = with.objects[i].grasps[0];
+      const Vec3 line = (g.contacts[1] - g.contacts[0]).normalized();
+      CHECK(std::abs(line.dot(with.table.plane.normal)) < 0.2);
+    }
+  }
+  INFO("unblocked " << unblocked << ", succeeded " << succeeded[0] << " -> " << succeeded[1]);
+  CHECK(unblocked > 0);
+  CHECK(succeeded[1] > succeeded[0]);
+}

@@ -191,11 +191,12 @@ TEST_CASE("osd scenes, completed (the default): a grasp across each object, or t
       ++with_grasp;
       const Grasp& g = o.grasps[0];
       CHECK(g.width_m <= 0.177);
-      // The line passes near the object's completed centre, across the main axis.
+      // The line passes near the object's completed centre, across the main axis; or (grasp.level_lines,
+      // when no hand across it clears the scene) in a level slice through the centre.
       const Vec3 u = (g.contacts[1] - g.contacts[0]).normalized();
       const Vec3 r_c = o.axis.centroid - g.contacts[0];
       CHECK((r_c - r_c.dot(u) * u).norm() < 0.03f);
-      CHECK(std::abs(u.dot(o.axis.axis)) < 0.05f);
+      CHECK((std::abs(u.dot(o.axis.axis)) < 0.05f || std::abs(u.dot(r.result.table.plane.normal)) < 1e-3f));
       // Level with the table (grasp.line_max_tilt_rad), the tips above it.
       CHECK(std::abs(u.dot(r.result.table.plane.normal)) <= std::sin(0.175f) + 1e-4f);
       for (const Vec3& p : g.contacts) CHECK(r.result.table.plane.signed_distance(p) > 0.012f);

@@ -116,6 +116,7 @@ struct GraspSettings {
   bool clearance = true;                  ///< keep the best grasp whose hand clears the observed scene
   double clearance_margin_m = 0.004;      ///< ... the hand grown by this against the scene's points
   std::int64_t clearance_candidates = 32; ///< ... trying at most this many grasps per object, best first
+  bool level_lines = true;                ///< ... then lines in level slices through the centre (completed)
   double clearance_step_m = 0.01;         ///< ... with the fingers tested every this far along the approach
 };
 
@@ -433,6 +434,12 @@ void for_each_param(S& s, F&& f) {
   f("grasp.clearance_candidates", s.grasp.clearance_candidates,
     ParamSpec{"", "Grasps tried per object, best first (completed: lines through the centre; paper: ranked pairs).",
               1, 1000});
+  f("grasp.level_lines", s.grasp.level_lines,
+    ParamSpec{"", "completed, with grasp.clearance: after the lines across the main axis, the best "
+                  "grasp.clearance_candidates lines of grasp.line_planes level slices (parallel to the table) "
+                  "through the centre are tried, for an object whose cutting plane is steeper than "
+                  "grasp.line_max_tilt_rad (one lying down: held along its axis, or across it from above) when no "
+                  "hand across its axis clears the scene."});
   f("grasp.clearance_step_m", s.grasp.clearance_step_m,
     ParamSpec{"m", "The fingers are tested at poses this far apart from the grasp back to the pre-grasp (the palm as "
                    "the box it sweeps).",
