@@ -17,7 +17,8 @@ namespace {
 // (or none), and each object's mirrored hidden side. An organized cloud's every
 // other row and column (3 mm apart at 1 m; the 4 mm margin covers the others),
 // and so every fourth mirrored point: the tests scan a quarter of the points.
-SceneObstacles obstacles(const SceneResult& out, const std::vector<std::uint32_t>& above, std::uint32_t width) {
+SceneObstacles obstacles(const SceneResult& out, const std::vector<std::uint32_t>& above, std::uint32_t width,
+                         bool columns) {
   std::vector<Vec3> points;
   std::vector<int> owners;
   for (std::uint32_t i : above) {
@@ -28,6 +29,7 @@ SceneObstacles obstacles(const SceneResult& out, const std::vector<std::uint32_t
   for (const ObjectResult& o : out.objects)
     for (std::size_t k = 0; k < o.hidden_points.size(); k += width > 0 ? 4 : 1)
       points.push_back(o.hidden_points[k]), owners.push_back(o.id);
+  if (columns && out.table.found) add_support_columns(points, owners, out.table.plane);  // grasp.clearance_columns
   return SceneObstacles(points, owners, out.table.found ? std::optional<Plane>(out.table.plane) : std::nullopt);
 }
 
@@ -63,7 +65,7 @@ void hand_and_arm_targets(SceneResult& out, const Settings& s, const std::vector
     return;
   }
   const bool clearance = s.grasp.clearance;
-  const SceneObstacles scene = clearance ? obstacles(out, above, width) : SceneObstacles({}, {}, std::nullopt);
+  const SceneObstacles scene = clearance ? obstacles(out, above, width, s.grasp.clearance_columns) : SceneObstacles({}, {}, std::nullopt);
   const ArmModel arm = ArmModel::from(s.arm);
   const Eigen::Isometry3d T_base_camera = to_isometry(s.arm.T_base_camera);
   const Eigen::Isometry3d T_palm_flange = to_isometry(s.hand.T_flange_palm).inverse();

@@ -143,6 +143,73 @@ int SceneObstacles::below_table(const SolidBox& b) const {
   return Collision::kNone;
 }
 
+std::size_t add_support_columns(std::vector<Vec3>& points, std::vector<int>& owners, const Plane& table,
+                                float cell_m, float step_m) {
+  // Each object's footprint: a grid over its points' bounds on the table (cells of cell_m, a border of
+  // one free), holding each cell's highest point above the table (0: none) and how many it holds.
+  const Vec3 n = table.normal, e1 = n.unitOrthogonal(), e2 = n.cross(e1);
+  const float inv = 1.0f / cell_m;
+  struct Footprint {
+    std::int64_t u0 = INT64_MAX, u1 = INT64_MIN, v0 = INT64_MAX, v1 = INT64_MIN;
+    std::size_t first = 0;  // into heights
+    std::int64_t width() const { return v1 - v0 + 3; }
+    std::size_t at(std::int64_t u, std::int64_t v) const { return first + std::size_t((u - u0 + 1) * width() + (v - v0 + 1)); }
+  };
+  std::vector<Footprint> objects;
+  const std::size_t count = points.size();
+  // (Points beyond 10 km, and footprints of more than 2^22 cells (10 x 10 m), stand no columns: no
+  // table scene has them, and a hostile cloud gets no huge grid.)
+  auto counts = [&](std::size_t i) { return owners[i] >= 0 && points[i].allFinite() && points[i].cwiseAbs().maxCoeff() < 1e4f; };
+  for (std::size_t i = 0; i < count; ++i) {
+    if (!counts(i)) continue;
+    if (std::size_t(owners[i]) >= objects.size()) objects.resize(std::size_t(owners[i]) + 1);
+    Footprint& f = objects[std::size_t(owners[i])];
+    const std::int64_t u = cell_index(points[i].dot(e1), inv), v = cell_index(points[i].dot(e2), inv);
+    f.u0 = std::min(f.u0, u), f.u1 = std::max(f.u1, u), f.v0 = std::min(f.v0, v), f.v1 = std::max(f.v1, v);
+  }
+  std::size_t cells = 0;
+  constexpr std::int64_t kMaxCells = std::int64_t(1) << 22;
+  for (Footprint& f : objects) {
+    if (f.u0 > f.u1) continue;
+    if ((f.u1 - f.u0 + 3) * f.width() > kMaxCells) f.u0 = INT64_MAX, f.u1 = INT64_MIN;  // none
+    else f.first = cells, cells += std::size_t((f.u1 - f.u0 + 3) * f.width());
+  }
+  std::vector<float> height(cells, 0.0f);
+  std::vector<std::uint8_t> hits(cells, 0);
+  for (std::size_t i = 0; i < count; ++i) {
+    if (!counts(i) || objects[std::size_t(owners[i])].u0 > objects[std::size_t(owners[i])].u1) continue;
+    const Footprint& f = objects[std::size_t(owners[i])];
+    float& h = height[f.at(cell_index(points[i].dot(e1), inv), cell_index(points[i].dot(e2), inv))];
+    h = std::max(h, table.signed_distance(points[i]));
+    std::uint8_t& seen = hits[std::size_t(&h - height.data())];
+    seen = std::uint8_t(std::min(2, seen + 1));
+  }
+  // A cell of one point is no footprint: a real sensor's stray points (a flying pixel at an edge) would
+  // otherwise stand columns in front of objects (osd_learn0's front box: blocked by its own).
+  for (std::size_t k = 0; k < cells; ++k)
+    if (hits[k] < 2) height[k] = 0;
+  // On the rim (a neighbour cell empty): points every step_m below the highest, down to the table; at
+  // most 8 per point given (tables hold about one per point; a hostile cloud's towers stop there).
+  const Vec3 on_table = -table.offset * n;  // the plane's point nearest the origin
+  const std::size_t most = count + 8 * count;
+  for (std::size_t o = 0; o < objects.size() && points.size() < most; ++o) {
+    const Footprint& f = objects[o];
+    for (std::int64_t u = f.u0; u <= f.u1; ++u)
+      for (std::int64_t v = f.v0; v <= f.v1; ++v) {
+        const float top = height[f.at(u, v)];
+        if (!(top > step_m)) continue;
+        bool rim = false;
+        for (int du = -1; du <= 1; ++du)
+          for (int dv = -1; dv <= 1; ++dv) rim = rim || !(height[f.at(u + du, v + dv)] > 0.0f);
+        if (!rim) continue;
+        const Vec3 foot = on_table + (float(u) + 0.5f) * cell_m * e1 + (float(v) + 0.5f) * cell_m * e2;
+        for (float z = top - step_m; z > 0.5f * step_m && points.size() < most; z -= step_m)
+          points.push_back(foot + z * n), owners.push_back(int(o));
+      }
+  }
+  return points.size() - count;
+}
+
 Collision first_collision(const SceneObstacles& scene, const Isometry3d& T_camera_palm, const Approach& a,
                           const HandSettings& hand, int self) {
   const HandSolid at_grasp = hand_solid(T_camera_palm, a.preshape_opening_m, hand);

@@ -61,6 +61,16 @@ class SceneObstacles {
            bool with_self, Excess excess) const;
 };
 
+/// Ours: what stands below a seen surface. Each object's points (owner >= 0) dropped onto the table in
+/// square cells of cell_m (a cell of one point is none: a stray); in every cell on the rim of an
+/// object's footprint (one of its 8 neighbours not the object's), points every step_m from below its
+/// highest point down to the table, owned by
+/// the object, are appended. A neighbour the target hides from the camera (or the target's own
+/// underside) then stands as a solid down to the table, as objects on a table do; the footprint's
+/// inside is left to the seen tops. Returns the number of points added.
+std::size_t add_support_columns(std::vector<Vec3>& points, std::vector<int>& owners, const Plane& table,
+                                float cell_m = 0.005f, float step_m = 0.01f);
+
 /// How a hand approaches and closes: the pre-grasp's distance back along X_H,
 /// the step between tested poses, the tip-centre openings at the pre-shape and
 /// where the tips touch, the margin against points.

@@ -160,3 +160,23 @@ TEST_CASE("level lines: objects no hand across the axis clears get one from a le
   CHECK(unblocked > 0);
   CHECK(succeeded[1] > succeeded[0]);
 }
+
+TEST_CASE("support columns: with each object standing down to the table, fewer grasps given collide", "[clutter][truth]") {
+  // grasp.clearance_columns off and on: of the grasps given, fewer meet the true scene, more succeed.
+  int given[2] = {0, 0}, collided[2] = {0, 0}, succeeded[2] = {0, 0};
+  for (int k = 0; k < 12; ++k)
+    for (int on = 0; on < 2; ++on) {
+      const test::Run r = test::run_file(clutter(k), {on ? "grasp.clearance_columns=true" : "grasp.clearance_columns=false"});
+      const nlohmann::json t = score_against_truth(truth_path_for(clutter(k)), r.loaded.cloud, r.result, r.settings);
+      for (const auto& o : t["objects"]) {
+        if (!o["grasp_given"].get<bool>()) continue;
+        ++given[on];
+        collided[on] += !o["collision"].is_null();
+        succeeded[on] += o["success"].get<bool>();
+      }
+    }
+  INFO("given " << given[0] << " -> " << given[1] << ", collided " << collided[0] << " -> " << collided[1]
+                << ", succeeded " << succeeded[0] << " -> " << succeeded[1]);
+  CHECK(collided[1] < collided[0]);
+  CHECK(double(succeeded[1]) / given[1] > double(succeeded[0]) / given[0]);
+}

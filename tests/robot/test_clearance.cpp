@@ -21,13 +21,14 @@ double segment_distance(const Vector3d& p, const Vector3d& a, const Vector3d& b)
   return (p - (a + t * ab)).norm();
 }
 
-// A box of points (its faces every 4 mm), owned by `owner`.
-void add_box(std::vector<Vec3>& pts, std::vector<int>& owners, const Vector3d& lo, const Vector3d& hi, int owner) {
-  for (double x = lo.x(); x <= hi.x() + 1e-9; x += 0.004)
-    for (double y = lo.y(); y <= hi.y() + 1e-9; y += 0.004)
-      for (double z = lo.z(); z <= hi.z() + 1e-9; z += 0.004) {
-        const bool face = x - lo.x() < 0.004 || hi.x() - x < 0.004 || y - lo.y() < 0.004 || hi.y() - y < 0.004 ||
-                          z - lo.z() < 0.004 || hi.z() - z < 0.004;
+// A box of points (its faces every `step` m), owned by `owner`.
+void add_box(std::vector<Vec3>& pts, std::vector<int>& owners, const Vector3d& lo, const Vector3d& hi, int owner,
+             double step = 0.004) {
+  for (double x = lo.x(); x <= hi.x() + 1e-9; x += step)
+    for (double y = lo.y(); y <= hi.y() + 1e-9; y += step)
+      for (double z = lo.z(); z <= hi.z() + 1e-9; z += step) {
+        const bool face = x - lo.x() < step || hi.x() - x < step || y - lo.y() < step || hi.y() - y < step ||
+                          z - lo.z() < step || hi.z() - z < step;
         if (face) pts.emplace_back(float(x), float(y), float(z)), owners.push_back(owner);
       }
 }
@@ -119,4 +120,45 @@ TEST_CASE("clearance: a hand meets a neighbour, the table and its own object whe
     REQUIRE(c);
     CHECK(c.with == Collision::kTable);
   }
+}
+
+TEST_CASE("support columns: what a seen top hides stands down to the table, on its footprint's rim", "[clearance]") {
+  // Only the top face of a 6 x 6 cm box 12 cm tall is seen (a neighbour in front hides its sides).
+  const Plane table{Vec3(0, -1, 0), 0.05f};  // the table at y = 0.05; 12 cm above it: y = -0.07
+  std::vector<Vec3> pts;
+  std::vector<int> owners;
+  add_box(pts, owners, {-0.03, -0.07, 0.77}, {0.03, -0.07, 0.83}, 2, 0.002);  // 2 mm apart, as a sensor at 1 m
+  pts.emplace_back(0.0f, -0.2f, 0.8f), owners.push_back(Collision::kUnsegmented);  // stands no column
+  const std::size_t seen = pts.size();
+  std::vector<Vec3> columns = pts;
+  std::vector<int> column_owners = owners;
+  const std::size_t added = add_support_columns(columns, column_owners, table);
+  REQUIRE(added == columns.size() - seen);
+  CHECK(added > 0);
+  float lowest = 1;
+  for (std::size_t i = seen; i < columns.size(); ++i) {
+    CHECK(column_owners[i] == 2);
+    const float h = table.signed_distance(columns[i]);
+    CHECK(h > 0.0f);
+    CHECK(h < 0.12f);
+    lowest = std::min(lowest, h);
+    // On the rim: within a cell (and its diagonal) of the footprint's edge.
+    const float inside = std::min(0.03f - std::abs(columns[i].x()), 0.03f - std::abs(columns[i].z() - 0.8f));
+    CHECK(inside < 0.0075f);
+    CHECK(inside > -0.0075f);
+  }
+  CHECK(lowest <= 0.0101f);
+  // A fingertip beside the box half way down: clear of the seen top alone, not of its columns.
+  const Capsule tip{Vector3d(0.04, -0.01, 0.8), Vector3d(0.04, -0.01, 0.8), 0.012};
+  CHECK(SceneObstacles(pts, owners, table).capsule(tip, 0.004, 0, false) == Collision::kNone);
+  CHECK(SceneObstacles(columns, column_owners, table).capsule(tip, 0.004, 0, false) == 2);
+  // The same run gives the same columns.
+  std::vector<Vec3> again = pts;
+  std::vector<int> again_owners = owners;
+  add_support_columns(again, again_owners, table);
+  CHECK(again == columns);
+  // Points 10^5 m away (a hostile cloud) stand none, and allocate nothing for their footprint.
+  std::vector<Vec3> far = {Vec3(1e5f, -0.1f, 0.8f), Vec3(-1e5f, -0.1f, 0.8f)};
+  std::vector<int> far_owners = {0, 0};
+  CHECK(add_support_columns(far, far_owners, table) == 0);
 }

@@ -115,6 +115,7 @@ struct GraspSettings {
   double centre_slice_m = 0.005;              ///< slices of the volume whose centroid is the centre
   bool clearance = true;                  ///< keep the best grasp whose hand clears the observed scene
   double clearance_margin_m = 0.004;      ///< ... the hand grown by this against the scene's points
+  bool clearance_columns = true;          ///< ... each object standing as a solid down to the table
   std::int64_t clearance_candidates = 32; ///< ... trying at most this many grasps per object, best first
   bool level_lines = true;                ///< ... then lines in level slices through the centre (completed)
   double clearance_step_m = 0.01;         ///< ... with the fingers tested every this far along the approach
@@ -431,6 +432,11 @@ void for_each_param(S& s, F&& f) {
   f("grasp.clearance_margin_m", s.grasp.clearance_margin_m,
     ParamSpec{"m", "The hand is grown by this against the scene's points (sensor noise, a point's spacing).", 0,
               0.05});
+  f("grasp.clearance_columns", s.grasp.clearance_columns,
+    ParamSpec{"", "With grasp.clearance: every object (the grasped one too) stands as a solid from its seen and "
+                  "mirrored points down to the table: on the rim of its footprint (5 mm cells on the table), "
+                  "points every 1 cm below its highest point. What the target hides of a neighbour, and the "
+                  "space under an object's own overhang, then count as taken."});
   f("grasp.clearance_candidates", s.grasp.clearance_candidates,
     ParamSpec{"", "Grasps tried per object, best first (completed: lines through the centre; paper: ranked pairs).",
               1, 1000});
