@@ -102,10 +102,12 @@ std::vector<CentreLine> centre_lines(const std::vector<Vec3>& pts, const std::ve
   // The cross-section, and (the object rests on the table) each point dropped onto it.
   std::vector<P2> section;
   section.reserve(2 * cut.size());
+  // A level plane (grasp.level_lines' slices): each point dropped onto the table falls on itself.
+  const bool level = table && std::abs(table->normal.dot(e1)) < 1e-6f && std::abs(table->normal.dot(e2)) < 1e-6f;
   for (std::uint32_t i : cut) {
     const Vec3 q = pts[i] - c;
     section.emplace_back(q.dot(e1), q.dot(e2));
-    if (table) {
+    if (table && !level) {
       const Vec3 dropped = pts[i] - table->signed_distance(pts[i]) * table->normal - c;
       section.emplace_back(dropped.dot(e1), dropped.dot(e2));
     }
