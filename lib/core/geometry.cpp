@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <cstring>
 
+#include "kernels/radix_sort.hpp"
+
 namespace geograsp {
 
 Moments moments(const std::vector<Vec3>& points, const std::vector<std::uint32_t>* indices) {
@@ -63,21 +65,11 @@ void sort_by_x_then_y(std::vector<Eigen::Vector2f>& p) {
               [](const P2& a, const P2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
     return;
   }
-  std::vector<std::uint64_t> key(n), key2(n);
-  std::vector<std::uint32_t> at(n), at2(n);
+  std::vector<std::uint64_t> key(n);
+  std::vector<std::uint32_t> at(n);
   for (std::size_t i = 0; i < n; ++i)
     key[i] = order_key(p[i].x()) << 32 | order_key(p[i].y()), at[i] = std::uint32_t(i);
-  for (int shift = 0; shift < 64; shift += 8) {
-    std::uint32_t start[257] = {};
-    for (std::size_t i = 0; i < n; ++i) ++start[((key[i] >> shift) & 255) + 1];
-    if (start[((key[0] >> shift) & 255) + 1] == n) continue;  // one digit for all: the order stands
-    for (int d = 0; d < 256; ++d) start[d + 1] += start[d];
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::uint32_t to = start[(key[i] >> shift) & 255]++;
-      key2[to] = key[i], at2[to] = at[i];
-    }
-    key.swap(key2), at.swap(at2);
-  }
+  detail::radix_sort(key, at);
   std::vector<P2> sorted(n);
   for (std::size_t i = 0; i < n; ++i) sorted[i] = p[at[i]];
   p.swap(sorted);

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numeric>
 
+#include "kernels/radix_sort.hpp"
+
 namespace geograsp {
 namespace {
 
@@ -33,27 +35,29 @@ SceneObstacles::SceneObstacles(const std::vector<Vec3>& points, const std::vecto
                                const std::optional<Plane>& table, float cell_m)
     : inv_cell_(1.0f / cell_m), table_(table) {
   // The finite points, sorted by cell (then by input order: the same grid on every run).
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> order;
-  order.reserve(points.size());
+  std::vector<std::uint64_t> keys;
+  std::vector<std::uint32_t> index;
+  keys.reserve(points.size()), index.reserve(points.size());
   for (std::uint32_t i = 0; i < points.size(); ++i) {
     const Vec3& p = points[i];
     if (!p.allFinite()) continue;
-    order.emplace_back(pack(cell_index(p.x(), inv_cell_), cell_index(p.y(), inv_cell_), cell_index(p.z(), inv_cell_)),
-                       i);
+    keys.push_back(pack(cell_index(p.x(), inv_cell_), cell_index(p.y(), inv_cell_), cell_index(p.z(), inv_cell_)));
+    index.push_back(i);
   }
-  std::sort(order.begin(), order.end());
+  detail::radix_sort(keys, index);
   std::size_t first = 0;  // of the current cell
-  x_.reserve(order.size()), y_.reserve(order.size()), z_.reserve(order.size()), owner_.reserve(order.size());
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    const std::uint32_t i = order[k].second;
-    if (k == 0 || order[k].first != order[k - 1].first) {
-      if (k > 0) cells_.push_back({order[k - 1].first, {std::uint32_t(first), std::uint32_t(k)}});
+  const std::size_t n = keys.size();
+  x_.reserve(n), y_.reserve(n), z_.reserve(n), owner_.reserve(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint32_t i = index[k];
+    if (k == 0 || keys[k] != keys[k - 1]) {
+      if (k > 0) cells_.push_back({keys[k - 1], {std::uint32_t(first), std::uint32_t(k)}});
       first = k;
     }
     x_.push_back(points[i].x()), y_.push_back(points[i].y()), z_.push_back(points[i].z());
     owner_.push_back(owners[i]);
   }
-  if (!order.empty()) cells_.push_back({order.back().first, {std::uint32_t(first), std::uint32_t(order.size())}});
+  if (n > 0) cells_.push_back({keys.back(), {std::uint32_t(first), std::uint32_t(n)}});
 }
 
 template <class Excess>

@@ -26,20 +26,20 @@ Isometry3d rotate(const Vector3d& axis, double angle) {
 // One Allegro finger, right hand, palm frame: the joint origins after the base
 // and the tip centre (robots.md: bases, link lengths; the URDF's joint axes).
 struct Chain {
-  std::vector<Vector3d> joints;  // base, then each joint's origin along the chain
+  std::array<Vector3d, 4> joints;  // base, then each joint's origin along the chain
   Vector3d tip;
 };
 
 Chain index_like(const Vector3d& base, double roll_rad, const std::array<double, 4>& q) {
   Chain c;
   Isometry3d T = translate(base.x(), base.y(), base.z()) * rotate(Vector3d::UnitX(), roll_rad);
-  c.joints.push_back(T.translation());
+  c.joints[0] = T.translation();
   T = T * rotate(Vector3d::UnitZ(), q[0]) * translate(0, 0, 0.0164);
-  c.joints.push_back(T.translation());
+  c.joints[1] = T.translation();
   T = T * rotate(Vector3d::UnitY(), q[1]) * translate(0, 0, 0.054);
-  c.joints.push_back(T.translation());
+  c.joints[2] = T.translation();
   T = T * rotate(Vector3d::UnitY(), q[2]) * translate(0, 0, 0.0384);
-  c.joints.push_back(T.translation());
+  c.joints[3] = T.translation();
   c.tip = T * rotate(Vector3d::UnitY(), q[3]) * Vector3d(0, 0, 0.0267);  // 0.0387 to the tip's end, less its radius
   return c;
 }
@@ -49,26 +49,44 @@ Chain thumb(const std::array<double, 4>& q) {
   // Base at (-0.0182, 0.019333, -0.045987), rpy (0, -95, -90 degrees).
   Isometry3d T = translate(-0.0182, 0.019333, -0.045987) * rotate(Vector3d::UnitZ(), -kPi / 2) *
                  rotate(Vector3d::UnitY(), -95 * kPi / 180);
-  c.joints.push_back(T.translation());
+  c.joints[0] = T.translation();
   T = T * rotate(-Vector3d::UnitX(), q[0]) * translate(-0.027, 0.005, 0.0399);
-  c.joints.push_back(T.translation());
+  c.joints[1] = T.translation();
   T = T * rotate(Vector3d::UnitZ(), q[1]) * translate(0, 0, 0.0177);
-  c.joints.push_back(T.translation());
+  c.joints[2] = T.translation();
   T = T * rotate(Vector3d::UnitY(), q[2]) * translate(0, 0, 0.0514);
-  c.joints.push_back(T.translation());
+  c.joints[3] = T.translation();
   c.tip = T * rotate(Vector3d::UnitY(), q[3]) * Vector3d(0, 0, 0.0423);  // 0.0543 to the tip's end
   return c;
 }
 
 // The right hand's four chains at the pre-shape for a tip-centre opening.
-std::array<Chain, 4> allegro_chains(double opening_m) {
-  const double w = std::clamp(opening_m, kAllegroMinOpening, kAllegroMaxOpening);
+std::array<Chain, 4> chains_at(double w) {
   const double spread = 0.1446;  // right hand; the left hand's -0.1446 mirrors it
   const std::array<double, 4> finger = {spread, allegro_finger_j1(w), 0.6641, 0.5840};
   const std::array<double, 4> ring = {-spread, finger[1], finger[2], finger[3]};
   const double roll = 5 * kPi / 180;
   return {thumb({1.3959, 0.07, allegro_thumb_j14(w), 0.7372}), index_like({0, 0.0435, -0.001542}, -roll, finger),
           index_like({0, 0, 0.0007}, 0, finger), index_like({0, -0.0435, -0.001542}, roll, ring)};
+}
+
+// The same, remembered for the last openings asked for on this thread: the clearance test asks for
+// the same few (a grasp's pre-shape and the steps of its tips' closing paths) for each of its 16
+// hands. The answers are the ones chains_at gives.
+std::array<Chain, 4> allegro_chains(double opening_m) {
+  const double w = std::clamp(opening_m, kAllegroMinOpening, kAllegroMaxOpening);
+  struct Entry {
+    double w = -1;
+    std::array<Chain, 4> chains;
+  };
+  thread_local std::array<Entry, 8> recent;
+  thread_local std::size_t next = 0;
+  for (const Entry& e : recent)
+    if (e.w == w) return e.chains;
+  Entry& e = recent[next];
+  next = (next + 1) % recent.size();
+  e.w = w, e.chains = chains_at(w);
+  return e.chains;
 }
 
 }  // namespace
