@@ -22,7 +22,7 @@ void pick_order(SceneResult& out, const Settings& s) {
     };
     for (std::size_t a = 0; a < n; ++a)
       for (std::size_t b = 0; b < n; ++b)
-        if (a != b && lowest[a] >= lowest[b] + s.cluster.join_lift_m && shadows_overlap(shadow_of(a), shadow_of(b)))
+        if (a != b && lowest[a] >= lowest[b] + s.grasp.rests_on_lift_m && shadows_overlap(shadow_of(a), shadow_of(b)))
           out.objects[a].rests_on.push_back(int(b));
   }
 

@@ -12,7 +12,7 @@ namespace geograsp::detail {
 
 /// Sets each object's rests_on, result.pick_order and result.not_picked. An
 /// object rests on another when their shadows on the table overlap and its
-/// lowest point lies cluster.join_lift_m or more above the other's.
+/// lowest point lies grasp.rests_on_lift_m or more above the other's.
 void pick_order(SceneResult& result, const Settings& settings);
 
 }  // namespace geograsp::detail

@@ -66,7 +66,7 @@ struct ClusterSettings {
   double lccp_seed_m = 0.02;           ///< lccp: supervoxels' seed spacing
   double lccp_concavity_rad = 0.4363;  ///< lccp: concavity tolerance (25 degrees)
   double join_gap_m = 0.005;  ///< completed: clusters whose table shadows come this close, without overlapping, join
-  double join_lift_m = 0.01;  ///< completed: overlapping shadows join when one lies wholly this far above the other
+  double join_lift_m = 0.0;   ///< completed: overlapping shadows join when one lies wholly this far above the other (0: off)
   double hang_lift_m = 0.005;  ///< convex: a piece this far above the lowest of one it touches, the table seen below it, joins it
   double top_face_rad = 0.2618;  ///< convex: a piece resting on another stays apart when that one's top is a face within this of the table
   double top_face_share = 0.33;  ///< convex: ... in at least this share of its top
@@ -118,6 +118,7 @@ struct GraspSettings {
   bool clearance_columns = true;          ///< ... each object standing as a solid down to the table
   std::int64_t clearance_candidates = 32; ///< ... trying at most this many grasps per object, best first
   bool level_lines = true;                ///< ... then lines in level slices through the centre (completed)
+  double rests_on_lift_m = 0.01;          ///< the pick order: resting on another when this far above its bottom
   double clearance_step_m = 0.01;         ///< ... with the fingers tested every this far along the approach
 };
 
@@ -446,6 +447,10 @@ void for_each_param(S& s, F&& f) {
                   "through the centre are tried, for an object whose cutting plane is steeper than "
                   "grasp.line_max_tilt_rad (one lying down: held along its axis, or across it from above) when no "
                   "hand across its axis clears the scene."});
+  f("grasp.rests_on_lift_m", s.grasp.rests_on_lift_m,
+    ParamSpec{"m", "The pick order: an object rests on another, and is picked before it, when their shadows on the "
+                   "table overlap and its lowest point lies at least this far above the other's lowest (rests_on).",
+              0, 1});
   f("grasp.clearance_step_m", s.grasp.clearance_step_m,
     ParamSpec{"m", "The fingers are tested at poses this far apart from the grasp back to the pre-grasp (the palm as "
                    "the box it sweeps).",
