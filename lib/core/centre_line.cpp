@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace geograsp {
 namespace {
@@ -85,13 +86,13 @@ double support_shift(const Support& support, const Vec3& centre, const std::arra
   return carried > 0 ? shift / carried : 0.0;
 }
 
-}  // namespace
-
-std::vector<CentreLine> centre_lines(const std::vector<Vec3>& pts, const std::vector<std::uint32_t>& cut,
-                                     const Vec3& c, const Vec3& axis, const Vec3& first_direction,
-                                     const std::optional<Plane>& table, const CentreLineSettings& s,
-                                     double* narrowest_m) {
+// The lines of one cutting plane, lowest cost first, at most `keep`, not yet moved to their support;
+// `centre` becomes the point they pass through (the cross-section's centroid when c lies outside it).
+std::vector<CentreLine> plane_lines(const std::vector<Vec3>& pts, const std::vector<std::uint32_t>& cut, const Vec3& c,
+                                    const Vec3& axis, const Vec3& first_direction, const std::optional<Plane>& table,
+                                    const CentreLineSettings& s, double* narrowest_m, Vec3& centre) {
   std::vector<CentreLine> lines;
+  centre = c;
   if (narrowest_m) *narrowest_m = 0;
   if (cut.size() < 3 || s.directions < 1) return lines;
   // Coordinates in the cutting plane, the first axis the paper's direction.
@@ -117,7 +118,6 @@ std::vector<CentreLine> centre_lines(const std::vector<Vec3>& pts, const std::ve
   // A centre outside the cross-section (the front of an object the mirror did
   // not complete, seen in a slice below its top): the lines go through the
   // cross-section's own centroid instead.
-  Vec3 centre = c;
   bool inside = true;
   for (std::size_t i = 0; i < hull.size(); ++i)
     inside = inside && cross(hull[i], hull[(i + 1) % hull.size()], P2::Zero()) > 0;
@@ -160,22 +160,39 @@ std::vector<CentreLine> centre_lines(const std::vector<Vec3>& pts, const std::ve
   // Lowest cost first; of equal costs the earlier direction (the paper's first).
   std::stable_sort(lines.begin(), lines.end(), [](const CentreLine& a, const CentreLine& b) { return a.cost < b.cost; });
   if (lines.size() > std::size_t(std::max<std::int64_t>(1, s.keep))) lines.resize(std::size_t(std::max<std::int64_t>(1, s.keep)));
-  const Support support = s.support_radius_m > 0 && !lines.empty() ? Support(pts, cut, centre, v) : Support({}, {}, centre, v);
-  for (CentreLine& best : lines) {
-    if (s.support_radius_m <= 0) break;
-    // The fingertips close where the surface they touch is: the line moves along the axis to the mean
-    // height of the cutting cloud's points that carry its contacts (in the plane, within support_radius_m
-    // of a contact; a contact carried only by dropped points counts 0). A step inside the slab (a neck
-    // above a shoulder) otherwise puts the line beside the surface, and a tip closing there meets the
-    // step's edge.
-    const double shift = support_shift(support, centre, best.contacts, s.support_radius_m);
-    const Vec3 move = float(shift) * v;
-    const double tilt = table ? std::abs(double(table->normal.dot(best.direction))) : 0.0;
-    const Vec3 middle = 0.5f * (best.contacts[0] + best.contacts[1]) + move;
-    if (!table || double(table->signed_distance(middle)) - reach * tilt >= tip) {
-      best.contacts[0] += move, best.contacts[1] += move;
-      best.support_shift_m = shift;
-    }
+  return lines;
+}
+
+// The fingertips close where the surface they touch is: the line moves along the axis to the mean
+// height of the cutting cloud's points that carry its contacts (in the plane, within support_radius_m
+// of a contact; a contact carried only by dropped points counts 0). A step inside the slab (a neck
+// above a shoulder) otherwise puts the line beside the surface, and a tip closing there meets the
+// step's edge.
+void move_to_support(CentreLine& line, const Support& support, const Vec3& centre, const Vec3& v,
+                     const std::optional<Plane>& table, const CentreLineSettings& s) {
+  const double tip = s.tip_radius_m, reach = 0.5 * s.max_width_m + s.tip_radius_m;
+  const double shift = support_shift(support, centre, line.contacts, s.support_radius_m);
+  const Vec3 move = float(shift) * v;
+  const double tilt = table ? std::abs(double(table->normal.dot(line.direction))) : 0.0;
+  const Vec3 middle = 0.5f * (line.contacts[0] + line.contacts[1]) + move;
+  if (!table || double(table->signed_distance(middle)) - reach * tilt >= tip) {
+    line.contacts[0] += move, line.contacts[1] += move;
+    line.support_shift_m = shift;
+  }
+}
+
+}  // namespace
+
+std::vector<CentreLine> centre_lines(const std::vector<Vec3>& pts, const std::vector<std::uint32_t>& cut,
+                                     const Vec3& c, const Vec3& axis, const Vec3& first_direction,
+                                     const std::optional<Plane>& table, const CentreLineSettings& s,
+                                     double* narrowest_m) {
+  Vec3 centre;
+  std::vector<CentreLine> lines = plane_lines(pts, cut, c, axis, first_direction, table, s, narrowest_m, centre);
+  if (s.support_radius_m > 0 && !lines.empty()) {
+    const Vec3 v = axis.normalized();
+    const Support support(pts, cut, centre, v);
+    for (CentreLine& line : lines) move_to_support(line, support, centre, v, table, s);
   }
   return lines;
 }
@@ -193,27 +210,46 @@ CentreLine best_centre_line(const std::vector<Vec3>& pts, const std::vector<std:
 std::vector<CentreLine> lines_near(const std::vector<Vec3>& pts, const Vec3& centre, const Vec3& axis,
                                    const Vec3& first_direction, const std::optional<Plane>& table,
                                    float cutting_distance_m, const CentreLineSettings& s, double* narrowest_m) {
-  std::vector<CentreLine> lines;
+  struct Slab {
+    std::vector<std::uint32_t> cut;
+    Vec3 centre;  // the lines' (plane_lines)
+  };
+  std::vector<Slab> slabs;
+  std::vector<std::pair<CentreLine, std::size_t>> lines;  // with its slab
   const Vec3 v = axis.normalized();
   double narrowest = 0;
   for (std::int64_t k = 0; k < std::max<std::int64_t>(1, s.planes); ++k) {
     // 0, +step, -step, +2 step ...: the centre's plane first, and it wins ties.
     const double offset = (k % 2 == 1 ? 1.0 : -1.0) * double((k + 1) / 2) * s.plane_step_m;
     const Vec3 c = centre + float(offset) * v;
-    const std::vector<std::uint32_t> cut = cutting_cloud(pts, cutting_plane(c, v), cutting_distance_m);
+    Slab slab{cutting_cloud(pts, cutting_plane(c, v), cutting_distance_m), c};
     double plane_narrowest = 0;
-    for (CentreLine& line : centre_lines(pts, cut, c, v, first_direction, table, s, &plane_narrowest)) {
+    for (CentreLine& line : plane_lines(pts, slab.cut, c, v, first_direction, table, s, &plane_narrowest, slab.centre)) {
       line.cost += s.offset_weight_rad_per_m * std::abs(offset);
       line.offset_m = offset;
-      lines.push_back(line);
+      lines.emplace_back(line, slabs.size());
     }
+    slabs.push_back(std::move(slab));
     if (plane_narrowest > 0 && (narrowest == 0 || plane_narrowest < narrowest)) narrowest = plane_narrowest;
   }
-  std::stable_sort(lines.begin(), lines.end(), [](const CentreLine& a, const CentreLine& b) { return a.cost < b.cost; });
+  std::stable_sort(lines.begin(), lines.end(), [](const auto& a, const auto& b) { return a.first.cost < b.first.cost; });
   if (lines.size() > std::size_t(std::max<std::int64_t>(1, s.keep))) lines.resize(std::size_t(std::max<std::int64_t>(1, s.keep)));
-  for (CentreLine& line : lines) line.narrowest_m = narrowest;
+  // Only the lines kept move to their support (the move leaves the cost as it is): each slab's
+  // support is gathered once, when one of its lines is kept.
+  std::vector<std::optional<Support>> supports(slabs.size());
+  const Vec3 u = v.normalized();  // as plane_lines' own axis (normalized again: the same bits as before)
+  std::vector<CentreLine> out;
+  out.reserve(lines.size());
+  for (auto& [line, k] : lines) {
+    if (s.support_radius_m > 0) {
+      if (!supports[k]) supports[k].emplace(pts, slabs[k].cut, slabs[k].centre, u);
+      move_to_support(line, *supports[k], slabs[k].centre, u, table, s);
+    }
+    line.narrowest_m = narrowest;
+    out.push_back(line);
+  }
   if (narrowest_m) *narrowest_m = narrowest;
-  return lines;
+  return out;
 }
 
 CentreLine best_line_near(const std::vector<Vec3>& pts, const Vec3& centre, const Vec3& axis,
