@@ -23,6 +23,7 @@
 #include "core/table.hpp"
 #include "helpers.hpp"
 #include "kernels/kdtree.hpp"
+#include "kernels/radix_sort.hpp"
 #include "kernels/simd.hpp"
 #include "kernels/view_knn.hpp"
 
@@ -671,6 +672,26 @@ TEST_CASE("largest_combination: the largest ca a[i] + sa b[i], the vectors and t
       INFO("n " << n << ", the largest at " << peak);
       CHECK(detail::largest_combination(a.data(), b.data(), n, ca, sa) == plain);
       CHECK(plain >= ca * 5.0f - 0.6f);
+    }
+  }
+}
+
+TEST_CASE("radix_sort: the order std::stable_sort gives (key, then input order), all bytes and few", "[kernels]") {
+  std::mt19937_64 rng(3);
+  for (const std::uint64_t mask : {~std::uint64_t(0), std::uint64_t(0xff00ff), std::uint64_t(3) << 40}) {
+    for (std::size_t n : {std::size_t(0), std::size_t(1), std::size_t(2), std::size_t(300), std::size_t(5000)}) {
+      std::vector<std::uint64_t> key(n);
+      std::vector<std::uint32_t> value(n);
+      for (std::size_t i = 0; i < n; ++i) key[i] = rng() & mask, value[i] = std::uint32_t(i);
+      std::vector<std::pair<std::uint64_t, std::uint32_t>> expected(n);
+      for (std::size_t i = 0; i < n; ++i) expected[i] = {key[i], value[i]};
+      std::stable_sort(expected.begin(), expected.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+      detail::radix_sort(key, value);
+      INFO("n " << n << ", mask " << mask);
+      REQUIRE(key.size() == n);
+      bool same = true;
+      for (std::size_t i = 0; i < n; ++i) same = same && key[i] == expected[i].first && value[i] == expected[i].second;
+      CHECK(same);
     }
   }
 }
