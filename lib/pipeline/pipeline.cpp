@@ -223,21 +223,25 @@ ObjectResult grasp_object(const std::vector<Vec3>& raw, const Vec3& table_normal
     double narrowest = 0;
     const std::vector<CentreLine> found = lines_near(pts, o.axis.centroid, o.axis.axis, o.initial.direction,
                                                      scene.table, float(s.cutting_plane_distance_m), lines, &narrowest);
-    if (!found.empty()) {
-      const CentreLine& line = found.front();
-      o.has_initial = true;
-      o.initial.direction = line.direction;
-      o.initial_points = line.contacts;
-      o.object_width_m = double((line.contacts[1] - line.contacts[0]).norm());
-      for (const CentreLine& l : found) o.grasps.push_back(line_grasp(l, gamma, s));
-      // Ours (grasp.level_lines): then the lines of level slices through the centre, for the hand that
-      // clears the scene when none across the axis does (a lying object held along it, or from above).
-      if (s.clearance && s.level_lines && std::abs(o.axis.axis.dot(table_normal)) < std::cos(s.line_max_tilt_rad)) {
-        const Plane level = cutting_plane(o.axis.centroid, table_normal);
-        for (const CentreLine& l : lines_near(pts, o.axis.centroid, table_normal, o.initial.direction, scene.table,
-                                              float(s.cutting_plane_distance_m), lines))
-          o.grasps.push_back(line_grasp(l, level, s));
+    for (const CentreLine& l : found) o.grasps.push_back(line_grasp(l, gamma, s));
+    // Ours (grasp.level_lines): then the lines of level slices through the centre, for the hand that
+    // clears the scene when none across the axis does (a lying object held along it, or from above; a
+    // flat one no line across its axis fits above the table).
+    std::optional<CentreLine> best = found.empty() ? std::nullopt : std::optional<CentreLine>(found.front());
+    if (s.clearance && s.level_lines && std::abs(o.axis.axis.dot(table_normal)) < std::cos(s.line_max_tilt_rad)) {
+      const Plane level = cutting_plane(o.axis.centroid, table_normal);
+      const Vec3 first = best ? best->direction : o.initial.direction;
+      for (const CentreLine& l : lines_near(pts, o.axis.centroid, table_normal, first, scene.table,
+                                            float(s.cutting_plane_distance_m), lines)) {
+        if (!best) best = l;
+        o.grasps.push_back(line_grasp(l, level, s));
       }
+    }
+    if (best) {
+      o.has_initial = true;
+      o.initial.direction = best->direction;
+      o.initial_points = best->contacts;
+      o.object_width_m = double((best->contacts[1] - best->contacts[0]).norm());
       return finish(ObjectStatus::ok, "");
     }
     // No line fits the hand above the table: the paper's stages, with the completed method's filters.

@@ -72,10 +72,12 @@ def test_objects_and_grasps_are_the_documents_numbers(osd33_result):
                           [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
             np.testing.assert_allclose(R, T[:3, :3], atol=1e-5)
             assert set(g.arm) == {"pregrasp", "grasp", "lift"}
-    # The bowl is too wide for the Allegro; of the other 7, any without a grasp is blocked: no grasp's
-    # hand clears its neighbours and the table (grasp.clearance; with grasp.level_lines all 7 have one).
+    # The bowl (object 0) has no grasp: too wide for the Allegro across its axis, and the narrower lines
+    # of level slices below its rim (grasp.level_lines) meet the rim. Any other object without a grasp is
+    # blocked: no grasp's hand clears its neighbours and the table (grasp.clearance).
     blocked = [o for o in osd33_result.objects if o.status == "blocked"]
-    assert with_grasp + len(blocked) == 7
+    assert not osd33_result.objects[0].grasps and osd33_result.objects[0].status in ("too_wide", "blocked")
+    assert with_grasp + len(blocked) + (osd33_result.objects[0].status == "too_wide") == 8
     for o in blocked:
         assert not o.grasps and o.id in osd33_result.pick_order
         ids = {x.id for x in osd33_result.objects}
