@@ -183,10 +183,9 @@ std::size_t add_support_columns(std::vector<Vec3>& points, std::vector<int>& own
   for (std::size_t i = 0; i < count; ++i) {
     if (!counts(i) || objects[std::size_t(owners[i])].u0 > objects[std::size_t(owners[i])].u1) continue;
     const Footprint& f = objects[std::size_t(owners[i])];
-    float& h = height[f.at(cell_index(points[i].dot(e1), inv), cell_index(points[i].dot(e2), inv))];
-    h = std::max(h, table.signed_distance(points[i]));
-    std::uint8_t& seen = hits[std::size_t(&h - height.data())];
-    seen = std::uint8_t(std::min(2, seen + 1));
+    const std::size_t k = f.at(cell_index(points[i].dot(e1), inv), cell_index(points[i].dot(e2), inv));
+    height[k] = std::max(height[k], table.signed_distance(points[i]));
+    hits[k] = std::uint8_t(std::min(2, hits[k] + 1));
   }
   // A cell of one point is no footprint: a real sensor's stray points (a flying pixel at an edge) would
   // otherwise stand columns in front of objects (osd_learn0's front box: blocked by its own).

@@ -446,7 +446,7 @@ void for_each_param(S& s, F&& f) {
                   "grasp.clearance_candidates lines of grasp.line_planes level slices (parallel to the table) "
                   "through the centre are tried, for an object whose cutting plane is steeper than "
                   "grasp.line_max_tilt_rad (one lying down: held along its axis, or across it from above) when no "
-                  "hand across its axis clears the scene."});
+                  "hand across its axis clears the scene, or no line across it fits (a flat thing, a wide one)."});
   f("grasp.rests_on_lift_m", s.grasp.rests_on_lift_m,
     ParamSpec{"m", "The pick order: an object rests on another, and is picked before it, when their shadows on the "
                    "table overlap and its lowest point lies at least this far above the other's lowest (rests_on).",
