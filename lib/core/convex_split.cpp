@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "core/clusters.hpp"
 #include "kernels/disjoint_sets.hpp"
@@ -86,6 +87,50 @@ std::size_t most_frequent(std::vector<std::size_t> v) {
   return best;
 }
 
+// A piece's points dropped onto the table, in square cells of `radius_m`: whether a point of the
+// table lies under the piece (one of its points within radius_m of it across the table's normal).
+class Overhang {
+ public:
+  Overhang(const std::vector<Vec3>& p, const std::vector<std::uint32_t>& members, const Vec3& normal, float radius_m)
+      : n_(normal), r_(radius_m) {
+    const Vec3 any = std::abs(n_.x()) < 0.9f ? Vec3::UnitX() : Vec3::UnitY();
+    e1_ = n_.cross(any).normalized(), e2_ = n_.cross(e1_);
+    cells_.reserve(members.size());
+    for (std::uint32_t i : members) {
+      const Eigen::Vector2f q(e1_.dot(p[i]), e2_.dot(p[i]));
+      cells_.push_back({key(q), q});
+    }
+    std::sort(cells_.begin(), cells_.end(), [](const Entry& a, const Entry& b) { return a.key < b.key; });
+  }
+  bool covers(const Vec3& table_point) const {
+    const Eigen::Vector2f q(e1_.dot(table_point), e2_.dot(table_point));
+    const std::int64_t cx = cell(q.x()), cy = cell(q.y());
+    for (std::int64_t dx = -1; dx <= 1; ++dx)
+      for (std::int64_t dy = -1; dy <= 1; ++dy) {
+        const std::uint64_t k = pack(cx + dx, cy + dy);
+        auto it = std::lower_bound(cells_.begin(), cells_.end(), k, [](const Entry& e, std::uint64_t v) { return e.key < v; });
+        for (; it != cells_.end() && it->key == k; ++it)
+          if ((it->q - q).squaredNorm() < r_ * r_) return true;
+      }
+    return false;
+  }
+
+ private:
+  struct Entry {
+    std::uint64_t key;
+    Eigen::Vector2f q;
+  };
+  // Cells of points within 1e4 m (the clusters' are: the crop box holds them) fit 2 x 32 bits.
+  std::int64_t cell(float c) const { return std::int64_t(std::floor(std::clamp(c / r_, -1e9f, 1e9f))); }
+  static std::uint64_t pack(std::int64_t x, std::int64_t y) {
+    return (std::uint64_t(std::uint32_t(std::int32_t(x))) << 32) | std::uint64_t(std::uint32_t(std::int32_t(y)));
+  }
+  std::uint64_t key(const Eigen::Vector2f& q) const { return pack(cell(q.x()), cell(q.y())); }
+  Vec3 n_, e1_, e2_;
+  float r_;
+  std::vector<Entry> cells_;
+};
+
 // Pieces of the split that cannot stand alone join a piece they touch, up to three passes:
 // - one resting on a piece (its lowest points within cluster.tolerance_m of that piece's highest)
 //   when that piece's top (its highest tolerance_m) is less than top_face_share a face parallel to
@@ -94,7 +139,9 @@ std::size_t most_frequent(std::vector<std::size_t> v) {
 // - one that hangs: its lowest points hang_lift_m or more above the lowest of a piece it touches, it
 //   rests on none, and below its lower edge the camera sees the table in 3 or more columns and a
 //   quarter or more of them (a nearer surface may hide what holds it up, any object seen there may
-//   carry it): a mug's handle;
+//   carry it), and the table it sees there lies under itself in less than overhang_share of those
+//   columns (a point of the piece within overhang_radius_m across the table: a lying ball or can,
+//   or a box beside a can, rests on the table its own body hides): a mug's handle;
 // - one that touches no other piece on the grid (unseen pixels between them) hangs as above from the
 //   nearest piece (centroids) its lowest points lie hang_lift_m or more above, and its own object's
 //   farther surface below its edge counts as the table: a bunny's head hides where it meets its body.
@@ -195,7 +242,9 @@ void rejoin_unsupported(const std::vector<Vec3>& pts, std::uint32_t height, cons
         std::int64_t& b = bottom[std::size_t(patch.column(i))];
         b = std::max(b, std::int64_t(i));
       }
-      std::size_t open = 0, seen = 0;
+      std::size_t open = 0, seen = 0, under = 0;
+      std::optional<Overhang> overhang;
+      if (s.overhang_radius_m > 0) overhang.emplace(patch.p, px, support.table.normal, float(s.overhang_radius_m));
       for (std::int64_t b : bottom) {
         if (b < 0) continue;
         const Vec3& pb = patch.p[std::size_t(b)];
@@ -209,12 +258,15 @@ void rejoin_unsupported(const std::vector<Vec3>& pts, std::uint32_t height, cons
           if (!is_finite(pj) || (own && piece(cj) == k)) continue;
           ++seen;
           // Open: the table, or for a piece that meets none its own object's farther surface.
-          open += !(pj.norm() < pb.norm() - tol) &&
+          const bool is_open = !(pj.norm() < pb.norm() - tol) &&
                   ((!touches && own) || double(support.table.signed_distance(pj)) < support.table_threshold_m);
+          open += is_open;
+          under += is_open && overhang && overhang->covers(pj);
           break;
         }
       }
-      if (open >= 3 && 4 * open >= seen) joins.push_back({px.size(), k, most_frequent(hangs_from)});
+      const bool rests_hidden = overhang && double(under) >= s.overhang_share * double(open);
+      if (open >= 3 && 4 * open >= seen && !rests_hidden) joins.push_back({px.size(), k, most_frequent(hangs_from)});
     }
     if (joins.empty()) break;
     std::sort(joins.begin(), joins.end());  // smallest first

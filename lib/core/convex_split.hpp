@@ -16,7 +16,8 @@
 // whose top is no face parallel to the table (cluster.top_face_rad,
 // top_face_share: a figure's head on its body; objects stand on faces), and
 // one that hangs beside a piece reaching lower, the camera seeing the table
-// below it (cluster.hang_lift_m: a mug's handle), or that touches no piece on
+// below it (cluster.hang_lift_m: a mug's handle) and not under itself
+// (cluster.overhang_radius_m: a lying can rests on the table its body hides), or that touches no piece on
 // the grid and floats above the nearest (a bunny's head in front of its body,
 // its own farther surface below it counting as the table). An unorganized cloud (in the
 // camera frame) is projected onto an image grid of cluster.convex_cell_rad

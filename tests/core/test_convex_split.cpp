@@ -107,19 +107,42 @@ TEST_CASE("convex split: the bundled Olaf and Horn standing stay whole, and are 
   }
 }
 
-TEST_CASE("convex split: a piece that meets no other joins the piece it floats above (the bundled Bunny's head, "
-          "the Creeper lying on its side)",
+TEST_CASE("convex split: a piece that meets no other joins the piece it floats above (the bundled Bunny's head)",
           "[clusters]") {
-  // The Bunny's head hides where it meets its body (unseen pixels and 2.5 cm lie between them); the
-  // Creeper lying on its side rests on its arm, whose join to the body is hidden too.
-  for (const char* name : {"bunny_standing", "creeper_lying_x"}) {
-    INFO(name);
-    const std::string file = test::source_path(std::string("data/samples/objects/") + name + ".pcd");
-    const test::Run whole = test::run_file(file, {"cluster.method=convex"});
-    REQUIRE(whole.result.objects.size() == 1);
-    CHECK(test::best_iou_per_label(whole.loaded.cloud.labels, whole.result.objects, 2).at(2) >= 0.9);
-    CHECK(test::run_file(file, {"cluster.method=convex", "cluster.hang_lift_m=0"}).result.objects.size() >= 2);
+  // The Bunny's head hides where it meets its body (unseen pixels and 2.5 cm lie between them).
+  const std::string file = test::source_path("data/samples/objects/bunny_standing.pcd");
+  const test::Run whole = test::run_file(file, {"cluster.method=convex"});
+  REQUIRE(whole.result.objects.size() == 1);
+  CHECK(test::best_iou_per_label(whole.loaded.cloud.labels, whole.result.objects, 2).at(2) >= 0.9);
+  CHECK(test::run_file(file, {"cluster.method=convex", "cluster.hang_lift_m=0"}).result.objects.size() >= 2);
+}
+
+TEST_CASE("convex split: a piece that rests on the table its own body hides does not hang (shipped clutter scenes)",
+          "[clusters]") {
+  // clutter_006: the master chef can lying beside the sponge; clutter_038: the chips can beside the
+  // sugar box. Each one's lowest seen points lie above the other's, the table seen below its edge:
+  // it would hang from its neighbour, but that table lies under itself. The price: the bundled
+  // Creeper lying on its side, whose head rests on the table too, comes in parts.
+  struct Case {
+    const char* file;
+    std::uint32_t a, b;  // the two labels
+  };
+  for (const Case& c : {Case{"clutter_006", 2, 4}, Case{"clutter_038", 4, 2}}) {
+    INFO(c.file);
+    const std::string file = test::source_path(std::string("data/samples/clutter/") + c.file + ".pcd");
+    const test::Run apart = test::run_file(file, {});
+    const auto iou = test::best_iou_per_label(apart.loaded.cloud.labels, apart.result.objects, 2);
+    CHECK(iou.at(c.a) >= 0.9);
+    CHECK(iou.at(c.b) >= 0.9);
+    const test::Run joined = test::run_file(file, {"cluster.overhang_radius_m=0"});
+    const auto merged = test::best_iou_per_label(joined.loaded.cloud.labels, joined.result.objects, 2);
+    CHECK(std::min(merged.at(c.a), merged.at(c.b)) < 0.5);
   }
+  const std::string creeper = test::source_path("data/samples/objects/creeper_lying_x.pcd");
+  CHECK(test::run_file(creeper, {}).result.objects.size() >= 2);
+  const test::Run whole = test::run_file(creeper, {"cluster.overhang_radius_m=0"});
+  REQUIRE(whole.result.objects.size() == 1);
+  CHECK(test::best_iou_per_label(whole.loaded.cloud.labels, whole.result.objects, 2).at(2) >= 0.9);
 }
 
 TEST_CASE("an object split by an occluder gives two segments, as OSD labels it, with every method", "[clusters]") {

@@ -68,6 +68,8 @@ struct ClusterSettings {
   double join_gap_m = 0.005;  ///< completed: clusters whose table shadows come this close, without overlapping, join
   double join_lift_m = 0.0;   ///< completed: overlapping shadows join when one lies wholly this far above the other (0: off)
   double hang_lift_m = 0.005;  ///< convex: a piece this far above the lowest of one it touches, the table seen below it, joins it
+  double overhang_radius_m = 0.005;  ///< convex: a hanging piece with its own points this near above the table seen below it ...
+  double overhang_share = 0.75;      ///< convex: ... in this share of those columns rests on the table its body hides (0 m: off)
   double top_face_rad = 0.2618;  ///< convex: a piece resting on another stays apart when that one's top is a face within this of the table
   double top_face_share = 0.33;  ///< convex: ... in at least this share of its top
 };
@@ -292,6 +294,15 @@ void for_each_param(S& s, F&& f) {
                    "lower edge the camera sees the table in at least a quarter of its columns (a mug's handle). 0 "
                    "turns off both rejoining rules (this and cluster.top_face_share's).",
               0, 1});
+  f("cluster.overhang_radius_m", s.cluster.overhang_radius_m,
+    ParamSpec{"m", "convex: a piece that would hang (cluster.hang_lift_m) stays apart when the table the camera sees "
+                   "below its lower edge lies under the piece itself (one of its points within this distance of it, "
+                   "across the table's normal) in at least cluster.overhang_share of those columns: a lying ball or "
+                   "can, or a box beside another object, rests on the table its own body hides; a mug's handle does "
+                   "not. 0 turns the test off.",
+              0, 0.1});
+  f("cluster.overhang_share", s.cluster.overhang_share,
+    ParamSpec{"", "convex: see cluster.overhang_radius_m; 0 keeps every piece that would hang apart.", 0, 1});
   f("cluster.top_face_rad", s.cluster.top_face_rad,
     ParamSpec{"rad", "convex: a piece of the split resting on another (its lowest points within cluster.tolerance_m of "
                      "that one's highest) stays apart only when the top of the one below (its highest "
