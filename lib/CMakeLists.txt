@@ -47,6 +47,7 @@ add_library(geograsp_core
   robot/hand_pose.cpp
   robot/hand_model.cpp
   robot/clearance.cpp
+  robot/occlusion.cpp
   robot/arm.cpp
   pipeline/validate.cpp
   pipeline/settings_json.cpp

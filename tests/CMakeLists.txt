@@ -17,6 +17,7 @@ add_executable(geograsp_tests
   robot/test_arm.cpp
   robot/test_hand.cpp
   robot/test_clearance.cpp
+  robot/test_occlusion.cpp
   pipeline/test_real.cpp
   pipeline/test_golden.cpp
   pipeline/test_cluster_methods.cpp

@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <set>
 #include <sstream>
 
 #include "kernels/parallel.hpp"
 #include "robot/arm.hpp"
 #include "robot/clearance.hpp"
+#include "robot/occlusion.hpp"
 #include "robot/hand_pose.hpp"
 
 namespace geograsp::detail {
@@ -42,15 +44,39 @@ bool reaches(const ArmPlan& p) {
   return p.pregrasp.reachable && p.grasp.reachable && p.lift.reachable;
 }
 
-std::string blocked_message(const ObjectResult& o, std::size_t tried, bool itself) {
+std::string list_of(const std::vector<std::string>& what) {
+  std::string out;
+  for (std::size_t k = 0; k < what.size(); ++k) out += (k == 0 ? "" : k + 1 == what.size() ? " or " : ", ") + what[k];
+  return out;
+}
+
+std::vector<std::string> objects_named(const std::set<int>& ids) {
+  std::vector<std::string> out;
+  for (int k : ids) out.push_back("object " + std::to_string(k));
+  return out;
+}
+
+// Why no grasp was kept: what the hands met, and which neighbours the contact lines ran on behind.
+std::string blocked_message(const ObjectResult& o, std::size_t tried, bool itself, const std::set<int>& met,
+                            const std::set<int>& behind, std::size_t hidden) {
   std::ostringstream m;
-  m << "the hand of each of its " << tried << " grasps meets ";
-  std::vector<std::string> what;
-  for (int k : o.blocked_by) what.push_back("object " + std::to_string(k));
+  std::vector<std::string> what = objects_named(met);
   if (o.blocked_by_table) what.push_back("the table");
   if (itself) what.push_back("the object itself (its fingers at the pre-shape)");
   if (what.empty()) what.push_back("points above the table in no object");
-  for (std::size_t k = 0; k < what.size(); ++k) m << (k == 0 ? "" : k + 1 == what.size() ? " or " : ", ") << what[k];
+  if (hidden == 0) {
+    m << "the hand of each of its " << tried << " grasps meets " << list_of(what);
+    return m.str();
+  }
+  const std::string runs_on = " a contact line that runs on behind " + list_of(objects_named(behind)) +
+                              " (the object may go on there)";
+  if (hidden == tried) {
+    m << "each of its " << tried << " grasps has" << runs_on;
+    return m.str();
+  }
+  m << "of its " << tried << " grasps, " << hidden << (hidden == 1 ? " has" : " have") << runs_on;
+  m << ", and the hand of " << (tried - hidden == 1 ? "the other one" : "each of the other " + std::to_string(tried - hidden))
+    << " meets " << list_of(what);
   return m.str();
 }
 
@@ -103,15 +129,34 @@ void hand_and_arm_targets(SceneResult& out, const Settings& s, const std::vector
     o.reachable = reaches(*o.grasp.arm);
   };
 
+  // Ours (grasp.occlusion_reach_m): the objects' seen points by view direction, for the lines that run on
+  // behind a neighbour.
+  std::optional<ViewOwners> owners;
+  if (clearance && s.grasp.occlusion_reach_m > 0) {
+    std::vector<int> owner(out.labels.size(), -1);
+    for (std::size_t i = 0; i < owner.size(); ++i)
+      if (out.labels[i] >= 2) owner[i] = int(out.labels[i] - 2);
+    owners.emplace(out.points_camera, owner, float(s.grasp.view_cell_rad));
+  }
+  const ViewOwners* view = owners ? &*owners : nullptr;
   parallel_for(out.objects.size(), int(s.compute.threads), [&](std::size_t k) {
     ObjectResult& o = out.objects[k];
     std::vector<Grasp> kept;
-    std::set<int> in_way;
+    std::set<int> in_way, behind;  // what the hands met; what the contact lines ran on behind
+    std::size_t hidden = 0;
     std::size_t tried = 0;
     bool itself = false;  // the fingers at the pre-shape met the object's own points
     for (const Grasp& g : o.grasps) {
       if (kept.size() >= top_k) break;
       ++tried;
+      if (view) {  // grasp.occlusion_reach_m: the object may go on behind a neighbour
+        const int occluder = hidden_behind(*view, g.contacts, o.id, s.grasp.occlusion_reach_m, s.grasp.clearance_step_m,
+                                           s.grasp.mirror_tolerance_m);
+        if (occluder >= 0) {
+          behind.insert(occluder), ++hidden, ++o.grasps_rejected;
+          continue;
+        }
+      }
       if (!clearance) {  // the paper's: the first side, planned as it is
         Option option = options_at(g, o.axis.axis, 0).front();
         plan(option);
@@ -140,9 +185,11 @@ void hand_and_arm_targets(SceneResult& out, const Settings& s, const std::vector
       else ++o.grasps_rejected;
     }
     if (clearance && kept.empty() && !o.grasps.empty()) {
-      o.blocked_by.assign(in_way.begin(), in_way.end());
+      std::set<int> waits = in_way;
+      waits.insert(behind.begin(), behind.end());
+      o.blocked_by.assign(waits.begin(), waits.end());
       o.status = ObjectStatus::blocked;
-      o.message = blocked_message(o, tried, itself);
+      o.message = blocked_message(o, tried, itself, in_way, behind, hidden);
     }
     o.grasps = std::move(kept);
   });

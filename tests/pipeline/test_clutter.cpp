@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "eval/truth.hpp"
+#include "robot/occlusion.hpp"
 #include "helpers.hpp"
 
 using namespace geograsp;
@@ -178,5 +179,37 @@ TEST_CASE("support columns: with each object standing down to the table, fewer g
   INFO("given " << given[0] << " -> " << given[1] << ", collided " << collided[0] << " -> " << collided[1]
                 << ", succeeded " << succeeded[0] << " -> " << succeeded[1]);
   CHECK(collided[1] < collided[0]);
+  CHECK(double(succeeded[1]) / given[1] > double(succeeded[0]) / given[0]);
+}
+
+TEST_CASE("occlusion: no grasp whose contact line runs on behind a neighbour, and more of those given succeed",
+          "[clutter][truth]") {
+  // grasp.occlusion_reach_m off and on (the default, 3 cm) on the first 12 clutter scenes.
+  int given[2] = {0, 0}, succeeded[2] = {0, 0};
+  for (int k = 0; k < 12; ++k) {
+    const test::Run runs[2] = {test::run_file(clutter(k), {"grasp.occlusion_reach_m=0"}), test::run_file(clutter(k))};
+    for (int on = 0; on < 2; ++on) {
+      const nlohmann::json t = score_against_truth(truth_path_for(clutter(k)), runs[on].loaded.cloud, runs[on].result,
+                                                   runs[on].settings);
+      for (const auto& o : t["objects"]) {
+        given[on] += o["grasp_given"].get<bool>();
+        succeeded[on] += o["success"].get<bool>();
+      }
+    }
+    const SceneResult& r = runs[1].result;
+    std::vector<int> owner(r.labels.size(), -1);
+    for (std::size_t i = 0; i < owner.size(); ++i)
+      if (r.labels[i] >= 2) owner[i] = int(r.labels[i] - 2);
+    const ViewOwners view(r.points_camera, owner, float(runs[1].settings.grasp.view_cell_rad));
+    for (const ObjectResult& o : r.objects) {
+      for (const Grasp& g : o.grasps) {
+        INFO(clutter(k) << " object " << o.id);
+        CHECK(hidden_behind(view, g.contacts, o.id, 0.03, 0.01, 0.01) == -1);
+      }
+    }
+  }
+  INFO("given " << given[0] << " -> " << given[1] << ", succeeded " << succeeded[0] << " -> " << succeeded[1]);
+  CHECK(given[1] < given[0]);  // some objects wait for the neighbour that hides them
+  CHECK(succeeded[1] > succeeded[0]);
   CHECK(double(succeeded[1]) / given[1] > double(succeeded[0]) / given[0]);
 }

@@ -50,7 +50,9 @@ TEST_CASE("osd_learn33: every object of the scene gets a grasp on its own points
     CHECK((g.contacts[0] - o.initial_points[0]).norm() <= o.area_radius_m + 1e-6);
     CHECK((g.contacts[1] - o.initial_points[1]).norm() <= o.area_radius_m + 1e-6);
   }
-  CHECK(with_grasp >= 4);
+  // 3 of the 8: the others are blocked, objects 6 and 7 (behind objects 3 and 4 as the camera sees them) because their
+  // contact lines run on behind those (grasp.occlusion_reach_m; without it 6 has a grasp too).
+  CHECK(with_grasp >= 3);
   CHECK(segmentation_recall(r) >= 0.8);
   // Nearest first, among the objects that wait for none (pick_order.hpp: resting on another, blocked).
   std::vector<const ObjectResult*> free;

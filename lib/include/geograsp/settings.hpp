@@ -121,6 +121,7 @@ struct GraspSettings {
   std::int64_t clearance_candidates = 32; ///< ... trying at most this many grasps per object, best first
   bool level_lines = true;                ///< ... then lines in level slices through the centre (completed)
   double rests_on_lift_m = 0.01;          ///< the pick order: resting on another when this far above its bottom
+  double occlusion_reach_m = 0.03;  ///< clearance: a contact line continued this far behind a neighbour is not used
   double clearance_step_m = 0.01;         ///< ... with the fingers tested every this far along the approach
 };
 
@@ -462,6 +463,13 @@ void for_each_param(S& s, F&& f) {
     ParamSpec{"m", "The pick order: an object rests on another, and is picked before it, when their shadows on the "
                    "table overlap and its lowest point lies at least this far above the other's lowest (rests_on).",
               0, 1});
+  f("grasp.occlusion_reach_m", s.grasp.occlusion_reach_m,
+    ParamSpec{"m", "With grasp.clearance: a grasp whose contact line, continued beyond either contact at every "
+                   "grasp.clearance_step_m up to this far, passes behind another object's seen surface (more than "
+                   "grasp.mirror_tolerance_m nearer the camera) is not used: the object may go on behind that "
+                   "neighbour, and the fingers would start inside it. The neighbour counts as in the way "
+                   "(blocked_by, the pick order). 0 turns the test off.",
+              0, 0.2});
   f("grasp.clearance_step_m", s.grasp.clearance_step_m,
     ParamSpec{"m", "The fingers are tested at poses this far apart from the grasp back to the pre-grasp (the palm as "
                    "the box it sweeps).",
