@@ -93,8 +93,7 @@ class Overhang {
  public:
   Overhang(const std::vector<Vec3>& p, const std::vector<std::uint32_t>& members, const Vec3& normal, float radius_m)
       : n_(normal), r_(radius_m) {
-    const Vec3 any = std::abs(n_.x()) < 0.9f ? Vec3::UnitX() : Vec3::UnitY();
-    e1_ = n_.cross(any).normalized(), e2_ = n_.cross(e1_);
+    e1_ = n_.unitOrthogonal(), e2_ = n_.cross(e1_);
     cells_.reserve(members.size());
     for (std::uint32_t i : members) {
       const Eigen::Vector2f q(e1_.dot(p[i]), e2_.dot(p[i]));
@@ -243,8 +242,7 @@ void rejoin_unsupported(const std::vector<Vec3>& pts, std::uint32_t height, cons
         b = std::max(b, std::int64_t(i));
       }
       std::size_t open = 0, seen = 0, under = 0;
-      std::optional<Overhang> overhang;
-      if (s.overhang_radius_m > 0) overhang.emplace(patch.p, px, support.table.normal, float(s.overhang_radius_m));
+      std::optional<Overhang> overhang;  // made at the first open column (cluster.overhang_radius_m > 0)
       for (std::int64_t b : bottom) {
         if (b < 0) continue;
         const Vec3& pb = patch.p[std::size_t(b)];
@@ -261,7 +259,10 @@ void rejoin_unsupported(const std::vector<Vec3>& pts, std::uint32_t height, cons
           const bool is_open = !(pj.norm() < pb.norm() - tol) &&
                   ((!touches && own) || double(support.table.signed_distance(pj)) < support.table_threshold_m);
           open += is_open;
-          under += is_open && overhang && overhang->covers(pj);
+          if (is_open && s.overhang_radius_m > 0) {
+            if (!overhang) overhang.emplace(patch.p, px, support.table.normal, float(s.overhang_radius_m));
+            under += overhang->covers(pj);
+          }
           break;
         }
       }

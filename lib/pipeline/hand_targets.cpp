@@ -9,7 +9,6 @@
 #include "kernels/parallel.hpp"
 #include "robot/arm.hpp"
 #include "robot/clearance.hpp"
-#include "robot/occlusion.hpp"
 #include "robot/hand_pose.hpp"
 
 namespace geograsp::detail {
@@ -82,6 +81,14 @@ std::string blocked_message(const ObjectResult& o, std::size_t tried, bool itsel
 
 }  // namespace
 
+ViewOwners objects_by_view(const SceneResult& r, float cell_rad) {
+  std::vector<Vec3> points;
+  std::vector<int> owners;
+  for (std::size_t i = 0; i < r.labels.size() && i < r.points_camera.size(); ++i)
+    if (r.labels[i] >= 2) points.push_back(r.points_camera[i]), owners.push_back(int(r.labels[i] - 2));
+  return ViewOwners(points, owners, cell_rad);
+}
+
 void hand_and_arm_targets(SceneResult& out, const Settings& s, const std::vector<std::uint32_t>& above,
                           std::uint32_t width) {
   const std::size_t top_k = std::size_t(s.grasp.top_k);
@@ -132,12 +139,7 @@ void hand_and_arm_targets(SceneResult& out, const Settings& s, const std::vector
   // Ours (grasp.occlusion_reach_m): the objects' seen points by view direction, for the lines that run on
   // behind a neighbour.
   std::optional<ViewOwners> owners;
-  if (clearance && s.grasp.occlusion_reach_m > 0) {
-    std::vector<int> owner(out.labels.size(), -1);
-    for (std::size_t i = 0; i < owner.size(); ++i)
-      if (out.labels[i] >= 2) owner[i] = int(out.labels[i] - 2);
-    owners.emplace(out.points_camera, owner, float(s.grasp.view_cell_rad));
-  }
+  if (clearance && s.grasp.occlusion_reach_m > 0) owners = objects_by_view(out, float(s.grasp.view_cell_rad));
   const ViewOwners* view = owners ? &*owners : nullptr;
   parallel_for(out.objects.size(), int(s.compute.threads), [&](std::size_t k) {
     ObjectResult& o = out.objects[k];

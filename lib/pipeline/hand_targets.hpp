@@ -10,8 +10,12 @@
 #include <vector>
 
 #include "geograsp/pipeline.hpp"
+#include "robot/occlusion.hpp"
 
 namespace geograsp::detail {
+
+/// The objects' seen points (labels 2 + id) by view direction, for grasp.occlusion_reach_m.
+ViewOwners objects_by_view(const SceneResult& result, float cell_rad);
 
 /// `above`: the points above the table (indices into result.points_camera),
 /// the scene the hands must clear besides the table and the objects' hidden

@@ -5,7 +5,7 @@
 #include <cstdio>
 
 #include "eval/truth.hpp"
-#include "robot/occlusion.hpp"
+#include "pipeline/hand_targets.hpp"
 #include "helpers.hpp"
 
 using namespace geograsp;
@@ -197,10 +197,7 @@ TEST_CASE("occlusion: no grasp whose contact line runs on behind a neighbour, an
       }
     }
     const SceneResult& r = runs[1].result;
-    std::vector<int> owner(r.labels.size(), -1);
-    for (std::size_t i = 0; i < owner.size(); ++i)
-      if (r.labels[i] >= 2) owner[i] = int(r.labels[i] - 2);
-    const ViewOwners view(r.points_camera, owner, float(runs[1].settings.grasp.view_cell_rad));
+    const ViewOwners view = detail::objects_by_view(r, float(runs[1].settings.grasp.view_cell_rad));
     for (const ObjectResult& o : r.objects) {
       for (const Grasp& g : o.grasps) {
         INFO(clutter(k) << " object " << o.id);
