@@ -30,6 +30,7 @@ add_library(geograsp_core
   core/table.cpp
   core/clusters.cpp
   core/convex_split.cpp
+  core/step_split.cpp
   core/footprints.cpp
   core/outliers.cpp
   core/geometry.cpp

@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
-# Regenerates the bundled object set (data/samples/objects, data/samples/scenes, data/samples/clutter)
+# Regenerates the bundled object set (data/samples/objects, data/samples/scenes, data/samples/clutter,
+# data/samples/stacks)
 # with geograsp-synth. Deterministic: the same files, byte for byte.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 [ -x build/bin/geograsp-synth ] || ./scripts/setup.sh runtime
-rm -rf data/samples/objects data/samples/scenes data/samples/clutter
+rm -rf data/samples/objects data/samples/scenes data/samples/clutter data/samples/stacks
 ./build/bin/geograsp-synth objects data/samples/objects --meshes data/samples/meshes
 ./build/bin/geograsp-synth scenes data/samples/scenes --meshes data/samples/meshes
 ./build/bin/geograsp-synth clutter data/samples/clutter --count 40 --seed 1 --meshes data/samples/meshes
+./build/bin/geograsp-synth stacks data/samples/stacks --count 10 --seed 1 --meshes data/samples/meshes

@@ -11,6 +11,7 @@
 #include "core/clusters.hpp"
 #include "core/footprints.hpp"
 #include "core/convex_split.hpp"
+#include "core/step_split.hpp"
 #include "core/completion.hpp"
 #include "core/crop.hpp"
 #include "core/grasping_areas.hpp"
@@ -421,6 +422,8 @@ SceneResult compute_grasps(const PointsView& cloud, const CameraFrame& frame, co
       clusters = cloud.organized()  // its grid matches its points
                      ? split_concave(pts, cloud.width, cloud.height, clusters, s.cluster, held, int(s.compute.threads))
                      : split_concave_projected(pts, clusters, s.cluster, held, int(s.compute.threads));
+      if (s.cluster.step_min_m > 0)  // ours: objects stacked flush
+        clusters = split_at_steps(pts, std::move(clusters), out.table.plane, above, s.cluster);
     }
   }
   else if (!cropped.empty())

@@ -6,6 +6,7 @@
 #include <map>
 #include <random>
 
+#include "core/step_split.hpp"
 #include "geograsp/config.hpp"
 #include "geograsp/pipeline.hpp"
 #include "helpers.hpp"
@@ -267,5 +268,79 @@ TEST_CASE("convex split: a box on a box with a 2 cm ledge all round comes apart,
       CHECK(iou > 0.9);
     }
     CHECK(segment(boxes, "euclidean", elevation_rad).objects == 1);
+  }
+}
+
+TEST_CASE("step cut: boxes resting flush on boxes come apart, seen from 23 to 46 degrees, and not without the cut",
+          "[clusters]") {
+  // An 8 x 5 x 10 cm box flush (0.5 mm) on a 5 x 4 x 12 cm one, and a 7 x 7 x 10 cm box on another turned
+  // 34 degrees from it: where they meet the camera sees no fold (the lower top is hidden), only the
+  // outline's step.
+  const std::vector<std::vector<synth::Shape>> stacks = {
+      {box_at({0.05, 0.04, 0.12}, {0, 0, 0}, 0.3), box_at({0.08, 0.05, 0.10}, {0, 0, 0.1205}, 0.3)},
+      {box_at({0.07, 0.07, 0.10}, {0, 0, 0}), box_at({0.07, 0.07, 0.10}, {0, 0, 0.1005}, 0.6)}};
+  for (const auto& stack : stacks)
+    for (double elevation_rad : {0.4, 0.6, 0.8}) {
+      INFO("stack " << (&stack - stacks.data()) << ", camera " << elevation_rad << " rad above the table");
+      const Found cut = segment(stack, "convex", elevation_rad);
+      CHECK(cut.objects == 2);
+      for (const auto& [label, iou] : cut.best_iou) {
+        INFO("shape " << label);
+        CHECK(iou > 0.85);
+      }
+      CHECK(segment(stack, "convex", elevation_rad, {"cluster.step_min_m=0"}).objects == 1);
+    }
+  // Each box alone, and a tall can, stay whole. Two cans of 6.8 and 7.4 cm, one on the other, stay one:
+  // the outline steps 3 mm, below cluster.step_min_m.
+  CHECK(segment({box_at({0.05, 0.04, 0.22}, {0, 0, 0}, 0.3)}, "convex").objects == 1);
+  CHECK(segment({test::resting(synth::ShapeKind::cylinder, {0.07, 0.07, 0.22}, 0, 0)}, "convex").objects == 1);
+  synth::Shape upper = test::resting(synth::ShapeKind::cylinder, {0.068, 0.068, 0.10}, 0, 0);
+  upper.T_world_shape.translation().z() += 0.1205;
+  CHECK(segment({test::resting(synth::ShapeKind::cylinder, {0.074, 0.074, 0.12}, 0, 0), upper}, "convex").objects == 1);
+}
+
+TEST_CASE("step cut: an outline step that a nearer object makes is not cut", "[clusters]") {
+  // A 6 x 6 x 20 cm box, and 1.5 cm in front of it a box 8 cm tall that hides the lower half of its left
+  // edge: the outline the camera sees steps 3 cm, but the view cannot tell what is behind the box in front.
+  const std::vector<synth::Shape> shapes = {box_at({0.06, 0.06, 0.20}, {0, 0, 0}),
+                                            box_at({0.10, 0.03, 0.08}, {-0.05, -0.06, 0})};
+  const synth::Camera cam = test::side_camera(0.6);
+  const synth::Table table;
+  const Cloud cloud = synth::render(cam, shapes, &table);
+  Settings s;
+  s.grasp.method = "paper";
+  const SceneResult r = compute_grasps(cloud, CameraFrame{}, s);
+  const auto best = test::best_iou_per_label(cloud.labels, r.objects, 2);
+  CHECK(r.objects.size() == 2);
+  CHECK(best.at(2) > 0.9);
+  // The tall box's own points, with no other object to hide anything: its outline steps.
+  const auto tall = std::max_element(r.objects.begin(), r.objects.end(), [&](const ObjectResult& a, const ObjectResult& b) {
+    const auto on = [&](const ObjectResult& o) {
+      return std::count_if(o.indices.begin(), o.indices.end(), [&](std::uint32_t i) { return cloud.labels[i] == 2; });
+    };
+    return on(a) < on(b);
+  });
+  REQUIRE(tall != r.objects.end());
+  CHECK(step_heights(cloud.points, tall->indices, r.table.plane, tall->indices, s.cluster).size() == 1);
+  std::vector<std::uint32_t> above;
+  for (std::uint32_t i = 0; i < cloud.labels.size(); ++i)
+    if (cloud.labels[i] >= 2) above.push_back(i);
+  CHECK(step_heights(cloud.points, tall->indices, r.table.plane, above, s.cluster).empty());
+}
+
+TEST_CASE("step cut: the shipped stacks (data/samples/stacks) come apart", "[clusters][samples]") {
+  // stacks_006: a tomato soup can on a juice box on another, flush; stacks_009: a sugar box on a salt can.
+  for (const char* name : {"stacks_006", "stacks_009"}) {
+    INFO(name);
+    const std::string file = test::source_path(std::string("data/samples/stacks/") + name + ".pcd");
+    const test::Run cut = test::run_file(file, {});
+    const auto best = test::best_iou_per_label(cut.loaded.cloud.labels, cut.result.objects, 2);
+    std::size_t matched = 0, matched_without = 0;
+    for (const auto& [label, iou] : best) matched += iou >= 0.5;
+    const test::Run whole = test::run_file(file, {"cluster.step_min_m=0"});
+    for (const auto& [label, iou] : test::best_iou_per_label(whole.loaded.cloud.labels, whole.result.objects, 2))
+      matched_without += iou >= 0.5;
+    CHECK(matched == best.size());
+    CHECK(matched_without < matched);
   }
 }

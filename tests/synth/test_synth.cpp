@@ -67,6 +67,19 @@ TEST_CASE("synth: the clutter set's first scenes regenerate byte for byte, its o
   }
 }
 
+TEST_CASE("synth: the shipped stacks' first scene regenerates byte for byte", "[synth]") {
+  test::TempDir tmp;
+  fs::create_directory_symlink(test::source_path("data/samples/meshes"), tmp.file("meshes"));
+  const std::string cmd = std::string(GEOGRASP_SYNTH) + " stacks " + tmp.file("stacks") + " --count 1 --seed 1 --meshes " +
+                          tmp.file("meshes") + " > /dev/null";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  for (const char* name : {"stacks_000.pcd", "stacks_000.truth.json"}) {
+    INFO(name);
+    CHECK(test::read_bytes(test::source_path(std::string("data/samples/stacks/") + name)) ==
+          test::read_bytes(tmp.file(std::string("stacks/") + name)));
+  }
+}
+
 TEST_CASE("synth: stacks rest flush on one another, none overlapping, within 0.35 m", "[synth]") {
   const std::vector<ObjectModel> cat = catalogue(test::source_path("data/samples/meshes"));
   std::size_t on_another = 0;

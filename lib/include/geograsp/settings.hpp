@@ -72,6 +72,9 @@ struct ClusterSettings {
   double overhang_share = 0.75;      ///< convex: ... in this share of those columns rests on the table its body hides (0 m: off)
   double top_face_rad = 0.2618;  ///< convex: a piece resting on another stays apart when that one's top is a face within this of the table
   double top_face_share = 0.33;  ///< convex: ... in at least this share of its top
+  double step_min_m = 0.008;       ///< convex: a cluster whose outline steps this much between level plateaus is cut (0: off)
+  double step_plateau_m = 0.04;    ///< convex: ... each plateau this tall
+  double step_flatness_m = 0.005;  ///< convex: ... and varying by at most this
 };
 
 /// Stages 4-9: one object.
@@ -313,6 +316,20 @@ void for_each_param(S& s, F&& f) {
               0, 1.5708});
   f("cluster.top_face_share", s.cluster.top_face_share,
     ParamSpec{"", "convex: see cluster.top_face_rad; 0 keeps every resting piece apart.", 0, 1});
+  f("cluster.step_min_m", s.cluster.step_min_m,
+    ParamSpec{"m", "convex: objects stacked flush (issue 36). In level bands of 5 mm up from the table, a cluster's "
+                   "outline (its leftmost and rightmost points across the view, its nearest along it: 2nd and 98th "
+                   "percentiles) is cut at the band where one of them steps by this much or more between a plateau "
+                   "below and one above (cluster.step_plateau_m, cluster.step_flatness_m); the largest step first, "
+                   "then each part again, each piece at least cluster.min_points. A figure whose head is wider than "
+                   "its body is cut too. 0 turns the cut off.",
+              0, 1});
+  f("cluster.step_plateau_m", s.cluster.step_plateau_m,
+    ParamSpec{"m", "convex: see cluster.step_min_m; the height of the plateaus on either side of a step, every 5 mm "
+                   "band in them seen (15 points or more).",
+              0.005, 1});
+  f("cluster.step_flatness_m", s.cluster.step_flatness_m,
+    ParamSpec{"m", "convex: see cluster.step_min_m; a plateau's outline varies by at most this.", 0, 0.1});
   f("cluster.lccp_voxel_m", s.cluster.lccp_voxel_m,
     ParamSpec{"m", "lccp: voxel size of PCL's supervoxels (the octree's leaf).", 0.001, 1});
   f("cluster.lccp_seed_m", s.cluster.lccp_seed_m,
