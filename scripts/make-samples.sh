@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # Regenerates the bundled object set (data/samples/objects, data/samples/scenes, data/samples/clutter,
-# data/samples/stacks)
+# data/samples/stacks, data/samples/piles)
 # with geograsp-synth. Deterministic: the same files, byte for byte.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 [ -x build/bin/geograsp-synth ] || ./scripts/setup.sh runtime
-rm -rf data/samples/objects data/samples/scenes data/samples/clutter data/samples/stacks
+rm -rf data/samples/objects data/samples/scenes data/samples/clutter data/samples/stacks data/samples/piles
 ./build/bin/geograsp-synth objects data/samples/objects --meshes data/samples/meshes
 ./build/bin/geograsp-synth scenes data/samples/scenes --meshes data/samples/meshes
 ./build/bin/geograsp-synth clutter data/samples/clutter --count 40 --seed 1 --meshes data/samples/meshes
 ./build/bin/geograsp-synth stacks data/samples/stacks --count 10 --seed 1 --meshes data/samples/meshes
+./build/bin/geograsp-synth piles data/samples/piles --count 2 --seed 1 --meshes data/samples/meshes

@@ -206,6 +206,32 @@ int stacks(const Options& o) {
   return 0;
 }
 
+// Piles (issue 36): 10-20 objects, 2-4 of them flat things lying on the table, most touching a neighbour.
+int piles(const Options& o) {
+  const std::vector<ObjectModel> cat = catalogue(o.meshes), flats = flat_things();
+  int objects_n = 0;
+  for (int i = 0; i < o.count; ++i) {
+    const std::vector<Placed> placed = pile_scene(cat, flats, o.seed * 1000003u + std::uint64_t(i));
+    write_tabletop(o, "piles", i, placed, 9000 + std::uint64_t(i));
+    objects_n += int(placed.size());
+  }
+  std::printf("%d scenes in %s: %d objects\n", o.count, o.out.c_str(), objects_n);
+  return 0;
+}
+
+// Flush pairs (issue 36): 1-3 pairs of boxes face to face 0.5-1 mm apart, and 0-1 box alone.
+int pairs(const Options& o) {
+  const std::vector<ObjectModel> cat = catalogue(o.meshes);
+  int objects_n = 0;
+  for (int i = 0; i < o.count; ++i) {
+    const std::vector<Placed> placed = pair_scene(cat, o.seed * 1000003u + std::uint64_t(i));
+    write_tabletop(o, "pairs", i, placed, 11000 + std::uint64_t(i));
+    objects_n += int(placed.size());
+  }
+  std::printf("%d scenes in %s: %d objects\n", o.count, o.out.c_str(), objects_n);
+  return 0;
+}
+
 // A scene again without some of its objects (the clearing trials): the truth
 // file's camera, sensor and objects, less those whose labels are given,
 // rendered and cropped as the clutter set is. The objects keep their order
@@ -216,7 +242,8 @@ int rerender(const Options& o, const std::string& truth_path, const std::vector<
   const nlohmann::json t = nlohmann::json::parse(in, nullptr, false);
   if (t.is_discarded() || t.value("schema", "") != "geograsp-truth/1")
     throw geograsp::InputError(truth_path, "not a geograsp-truth/1 document");
-  const std::vector<ObjectModel> cat = catalogue(o.meshes);
+  std::vector<ObjectModel> cat = catalogue(o.meshes);  // and the piles' flat things
+  for (ObjectModel& f : flat_things()) cat.push_back(std::move(f));
   auto matrix = [](const nlohmann::json& rows) {
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
     for (int r = 0; r < 4; ++r)
@@ -350,6 +377,8 @@ int main(int argc, char** argv) {
   CLI::App* ds = app.add_subcommand("dataset", "Isolated objects without table, OUT/<name>/<n>/cloud.pcd");
   CLI::App* cl = app.add_subcommand("clutter", "Cluttered tables: 3-6 objects, about 40% touching a neighbour");
   CLI::App* st = app.add_subcommand("stacks", "Stacks: 1-2 columns of 2-4 objects resting flush on one another");
+  CLI::App* pi = app.add_subcommand("piles", "Piles: 10-20 objects, 2-4 of them flat, most touching a neighbour");
+  CLI::App* pa = app.add_subcommand("pairs", "Flush pairs: 1-3 pairs of boxes face to face, 0.5-1 mm apart");
   CLI::App* rr = app.add_subcommand("rerender", "A rendered scene again without some of its objects (clearing trials)");
   std::string truth_in;
   std::vector<std::uint32_t> without;
@@ -359,9 +388,8 @@ int main(int argc, char** argv) {
   rr->add_option("--meshes", o.meshes, "Folder of the YCB meshes (data/samples/meshes)");
   CLI::App* scl = app.add_subcommand("scaling", "geograsp-cli bench --scaling's clouds: 10 objects at 160-640 px, 1-20 at 640");
   scl->add_option("OUTDIR", o.out, "Output folder")->required();
-  add(obj), add(sc), add(ds), add(cl), add(st);
-  cl->add_option("--count", o.count, "Scenes to render")->check(CLI::Range(1, 100000));
-  st->add_option("--count", o.count, "Scenes to render")->check(CLI::Range(1, 100000));
+  add(obj), add(sc), add(ds), add(cl), add(st), add(pi), add(pa);
+  for (CLI::App* c : {cl, st, pi, pa}) c->add_option("--count", o.count, "Scenes to render")->check(CLI::Range(1, 100000));
   obj->add_option("--camera-seed", o.camera_seed,
                   "Not 0: each camera 0.6-1.0 m away and 25-50 degrees above the table, drawn from this seed "
                   "(a second set, to check that a method is not tuned to the bundled poses)");
@@ -376,6 +404,8 @@ int main(int argc, char** argv) {
     if (*scl) return scaling(o);
     if (*cl) return clutter(o);
     if (*st) return stacks(o);
+    if (*pi) return piles(o);
+    if (*pa) return pairs(o);
     if (*rr) return rerender(o, truth_in, without);
   } catch (const geograsp::Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

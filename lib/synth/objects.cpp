@@ -425,14 +425,19 @@ double object_gap(const Placed& a, const std::vector<Vector3d>& as, const Placed
   return gap;
 }
 
-std::vector<Placed> clutter_scene(const std::vector<ObjectModel>& cat, std::uint64_t seed, double touching,
-                                  const Eigen::Vector2d& half) {
-  std::uint64_t state = mix(seed * 0x9e3779b97f4a7c15ull + 7);
+namespace {
+
+// Objects scattered on the table (clutter_scene, pile_scene): count in [lo, hi], the first n_flat of
+// them (in [flat_lo, flat_hi], none without flats) drawn from `flats`, the others from the catalogue.
+std::vector<Placed> scatter(const std::vector<ObjectModel>& cat, const std::vector<ObjectModel>& flats,
+                            std::uint64_t state, int lo, int hi, int flat_lo, int flat_hi, double touching,
+                            const Eigen::Vector2d& half) {
   auto uniform = [&]() {  // [0, 1), splitmix64: the same numbers with every standard library
     state = mix(state);
     return double(state >> 11) / 9007199254740992.0;
   };
-  const int count = 3 + int(uniform() * 4);
+  const int count = lo + int(uniform() * double(hi - lo + 1));
+  const int n_flat = flats.empty() ? 0 : flat_lo + int(uniform() * double(flat_hi - flat_lo + 1));
   std::vector<Placed> placed;
   std::vector<std::vector<Vector3d>> samples;
   // The gap to every placed object: those whose bounding spheres are far are skipped.
@@ -448,7 +453,8 @@ std::vector<Placed> clutter_scene(const std::vector<ObjectModel>& cat, std::uint
   };
   for (int n = 0; n < count; ++n) {
     for (int attempt = 0; attempt < 200; ++attempt) {
-      const ObjectModel& m = cat[std::size_t(uniform() * double(cat.size())) % cat.size()];
+      const std::vector<ObjectModel>& from = n < n_flat ? flats : cat;
+      const ObjectModel& m = from[std::size_t(uniform() * double(from.size())) % from.size()];
       const std::vector<Pose> poses = resting_poses(m);
       const Pose& pose = poses[std::size_t(uniform() * double(poses.size())) % poses.size()];
       const Matrix3d R = Rz(2 * kPi * uniform()) * pose.T_world_object.linear();
@@ -486,6 +492,24 @@ std::vector<Placed> clutter_scene(const std::vector<ObjectModel>& cat, std::uint
     }
   }
   return placed;
+}
+
+}  // namespace
+
+std::vector<Placed> clutter_scene(const std::vector<ObjectModel>& cat, std::uint64_t seed, double touching,
+                                  const Eigen::Vector2d& half) {
+  return scatter(cat, {}, mix(seed * 0x9e3779b97f4a7c15ull + 7), 3, 6, 0, 0, touching, half);
+}
+
+std::vector<ObjectModel> flat_things() {
+  using K = ShapeKind;
+  return {single("lid", "cylinder", K::cylinder, 100, 8, 100, 1), single("notebook", "box", K::box, 150, 12, 110, 1),
+          single("tray", "box", K::box, 120, 15, 90, 1), single("card_box", "box", K::box, 90, 10, 60, 1)};
+}
+
+std::vector<Placed> pile_scene(const std::vector<ObjectModel>& cat, const std::vector<ObjectModel>& flats,
+                               std::uint64_t seed, const Eigen::Vector2d& half) {
+  return scatter(cat, flats, mix(seed * 0x9e3779b97f4a7c15ull + 13), 10, 20, 2, 4, 0.8, half);
 }
 
 namespace {
@@ -590,6 +614,58 @@ std::vector<Placed> stack_scene(const std::vector<ObjectModel>& cat, std::uint64
       if (!free_at(c, radius)) continue;
       footprints.emplace_back(c, radius);
       placed.insert(placed.end(), column.begin(), column.end());
+      break;
+    }
+  }
+  return placed;
+}
+
+std::vector<Placed> pair_scene(const std::vector<ObjectModel>& cat, std::uint64_t seed, const Eigen::Vector2d& half) {
+  std::uint64_t state = mix(seed * 0x9e3779b97f4a7c15ull + 17);
+  auto uniform = [&]() {
+    state = mix(state);
+    return double(state >> 11) / 9007199254740992.0;
+  };
+  std::vector<const ObjectModel*> boxes;
+  for (const ObjectModel& m : cat)
+    if (m.category == "box") boxes.push_back(&m);
+  std::vector<Placed> placed;
+  std::vector<std::pair<Eigen::Vector2d, double>> footprints;  // centre, radius of each pair or single
+  auto free_at = [&](const Eigen::Vector2d& c, double r) {
+    for (const auto& [c2, r2] : footprints)
+      if ((c - c2).norm() < r + r2 + 0.015) return false;
+    return std::abs(c.x()) <= half.x() && std::abs(c.y()) <= half.y();
+  };
+  const int pairs = 1 + int(uniform() * 3), singles = int(uniform() * 2);
+  for (int k = 0; k < pairs + singles; ++k) {
+    const bool pair = k < pairs;
+    for (int attempt = 0; attempt < 100; ++attempt) {
+      const ObjectModel& a = *boxes[std::size_t(uniform() * double(boxes.size())) % boxes.size()];
+      const bool twin = uniform() < 0.4;  // the same box twice: their faces flush and level
+      const ObjectModel& b = twin ? a : *boxes[std::size_t(uniform() * double(boxes.size())) % boxes.size()];
+      const std::vector<Pose> poses = resting_poses(a);
+      const Pose& pose = poses[std::size_t(uniform() * double(poses.size())) % poses.size()];
+      const Matrix3d R = Rz(2 * kPi * uniform()) * pose.T_world_object.linear();
+      // The face they share: one of the object axes that lie level in this pose.
+      std::vector<int> level;
+      for (int e = 0; e < 3; ++e)
+        if (std::abs(R.col(e).z()) < 0.1) level.push_back(e);
+      const int e = level[std::size_t(uniform() * double(level.size())) % level.size()];
+      const double gap = 0.0005 + 0.0005 * uniform();
+      const Eigen::Vector2d c((2 * uniform() - 1) * half.x(), (2 * uniform() - 1) * half.y());
+      if (!pair) {
+        if (!free_at(c, bound_radius(a))) continue;
+        footprints.emplace_back(c, bound_radius(a));
+        placed.push_back({&a, rest(a, R, c.x(), c.y()), pose.name});
+        break;
+      }
+      const Eigen::Vector2d step = R.col(e).head<2>().normalized() * (0.5 * (a.size_m[e] + b.size_m[e]) + gap);
+      const double radius = 0.5 * step.norm() + std::max(bound_radius(a), bound_radius(b));
+      if (!free_at(c, radius)) continue;
+      footprints.emplace_back(c, radius);
+      const Eigen::Vector2d ca = c - 0.5 * step, cb = c + 0.5 * step;
+      placed.push_back({&a, rest(a, R, ca.x(), ca.y()), pose.name});
+      placed.push_back({&b, rest(b, R, cb.x(), cb.y()), pose.name});
       break;
     }
   }

@@ -97,6 +97,21 @@ std::vector<Placed> clutter_scene(const std::vector<ObjectModel>& catalogue, std
 std::vector<Placed> stack_scene(const std::vector<ObjectModel>& catalogue, std::uint64_t seed,
                                 const Eigen::Vector2d& half_extent_m = Eigen::Vector2d(0.2, 0.14));
 
+/// Flat things for piles: a lid (10 cm across, 8 mm), a notebook (15 x 11 x 1.2 cm), a tray (12 x 9 x
+/// 1.5 cm) and a card box (9 x 6 x 1 cm), each in one pose, lying flat.
+std::vector<ObjectModel> flat_things();
+
+/// Piles (geograsp-synth piles, issue 36): 10-20 objects, 2-4 of them flat things, as clutter_scene
+/// places them but about 80% touching an earlier one (2-6 mm). Deterministic in `seed`.
+std::vector<Placed> pile_scene(const std::vector<ObjectModel>& catalogue, const std::vector<ObjectModel>& flats,
+                               std::uint64_t seed, const Eigen::Vector2d& half_extent_m = Eigen::Vector2d(0.24, 0.17));
+
+/// Flush pairs (geograsp-synth pairs, issue 36): 1-3 pairs of boxes of the catalogue in one pose and
+/// yaw, a level face of one against the other's, 0.5-1 mm apart (the same box twice in 40% of them:
+/// their faces flush and level), and 0-1 box alone; at least 1.5 cm between pairs. Deterministic.
+std::vector<Placed> pair_scene(const std::vector<ObjectModel>& catalogue, std::uint64_t seed,
+                               const Eigen::Vector2d& half_extent_m = Eigen::Vector2d(0.2, 0.14));
+
 /// Centre of mass (uniform density) of an object, object frame.
 Eigen::Vector3d centre_of_mass(const ObjectModel& object);
 

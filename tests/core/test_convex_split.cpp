@@ -6,6 +6,8 @@
 #include <map>
 #include <random>
 
+#include <nlohmann/json.hpp>
+
 #include "core/step_split.hpp"
 #include "geograsp/config.hpp"
 #include "geograsp/pipeline.hpp"
@@ -343,4 +345,32 @@ TEST_CASE("step cut: the shipped stacks (data/samples/stacks) come apart", "[clu
     CHECK(matched == best.size());
     CHECK(matched_without < matched);
   }
+}
+
+TEST_CASE("convex split: the shipped piles (data/samples/piles) come apart, their flat things found", "[clusters][samples]") {
+  // Two piles of 15 and 12 objects, most touching a neighbour, seven of them flat things 8-15 mm tall
+  // (one lid, 8 mm tall, is lost: most of its points lie within the table's 6 mm threshold).
+  std::size_t objects = 0, matched = 0, euclid = 0, flat = 0, flat_matched = 0;
+  for (const char* name : {"piles_000", "piles_001"}) {
+    const std::string file = test::source_path(std::string("data/samples/piles/") + name + ".pcd");
+    const test::Run convex = test::run_file(file, {});
+    const test::Run paper = test::run_file(file, {"cluster.method=euclidean"});
+    const nlohmann::json truth =
+        nlohmann::json::parse(test::read_bytes(test::source_path(std::string("data/samples/piles/") + name + ".truth.json")));
+    std::map<std::uint32_t, std::string> named;
+    for (const nlohmann::json& o : truth.at("objects")) named[o.at("label").get<std::uint32_t>()] = o.at("name");
+    const auto best = test::best_iou_per_label(convex.loaded.cloud.labels, convex.result.objects, 2);
+    for (const auto& [label, iou] : best) {
+      ++objects, matched += iou >= 0.5;
+      const std::string& what = named.at(label);
+      if (what == "lid" || what == "notebook" || what == "tray" || what == "card_box") ++flat, flat_matched += iou >= 0.5;
+    }
+    for (const auto& [label, iou] : test::best_iou_per_label(paper.loaded.cloud.labels, paper.result.objects, 2))
+      euclid += iou >= 0.5;
+  }
+  CHECK(objects == 27);
+  CHECK(flat == 7);
+  CHECK(matched >= 25);
+  CHECK(flat_matched >= 6);
+  CHECK(euclid < 20);
 }

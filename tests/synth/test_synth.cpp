@@ -67,16 +67,18 @@ TEST_CASE("synth: the clutter set's first scenes regenerate byte for byte, its o
   }
 }
 
-TEST_CASE("synth: the shipped stacks' first scene regenerates byte for byte", "[synth]") {
+TEST_CASE("synth: the shipped stacks' and piles' first scenes regenerate byte for byte", "[synth]") {
   test::TempDir tmp;
   fs::create_directory_symlink(test::source_path("data/samples/meshes"), tmp.file("meshes"));
-  const std::string cmd = std::string(GEOGRASP_SYNTH) + " stacks " + tmp.file("stacks") + " --count 1 --seed 1 --meshes " +
-                          tmp.file("meshes") + " > /dev/null";
-  REQUIRE(std::system(cmd.c_str()) == 0);
-  for (const char* name : {"stacks_000.pcd", "stacks_000.truth.json"}) {
-    INFO(name);
-    CHECK(test::read_bytes(test::source_path(std::string("data/samples/stacks/") + name)) ==
-          test::read_bytes(tmp.file(std::string("stacks/") + name)));
+  for (const std::string kind : {"stacks", "piles"}) {
+    const std::string cmd = std::string(GEOGRASP_SYNTH) + " " + kind + " " + tmp.file(kind) + " --count 1 --seed 1 --meshes " +
+                            tmp.file("meshes") + " > /dev/null";
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    for (const std::string name : {kind + "_000.pcd", kind + "_000.truth.json"}) {
+      INFO(name);
+      CHECK(test::read_bytes(test::source_path("data/samples/" + kind + "/" + name)) ==
+            test::read_bytes(tmp.file(kind + "/" + name)));
+    }
   }
 }
 
@@ -108,6 +110,57 @@ TEST_CASE("synth: stacks rest flush on one another, none overlapping, within 0.3
     }
   }
   CHECK(on_another >= 5);
+}
+
+TEST_CASE("synth: piles hold 10-20 objects, 2-4 of them flat, none overlapping, most touching", "[synth]") {
+  const std::vector<ObjectModel> cat = catalogue(test::source_path("data/samples/meshes")), flats = flat_things();
+  std::size_t objects = 0, touching = 0;
+  for (std::uint64_t seed = 1; seed < 4; ++seed) {
+    const std::vector<Placed> placed = pile_scene(cat, flats, seed);
+    CHECK(placed.size() == pile_scene(cat, flats, seed).size());  // deterministic
+    CHECK(placed.size() >= 8);  // 10-20 drawn; a crowded table may leave a few out
+    CHECK(placed.size() <= 20);
+    std::size_t flat = 0;
+    for (std::size_t a = 0; a < placed.size(); ++a) {
+      flat += std::any_of(flats.begin(), flats.end(), [&](const ObjectModel& f) { return f.name == placed[a].model->name; });
+      double nearest = 1e9;
+      for (std::size_t b = 0; b < placed.size(); ++b)
+        if (b != a)
+          nearest = std::min(nearest, object_gap(placed[a], surface_samples(*placed[a].model), placed[b],
+                                                 surface_samples(*placed[b].model)));
+      CHECK(nearest > 0.001);
+      touching += nearest < 0.0065;
+    }
+    CHECK(flat >= 2);
+    CHECK(flat <= 4);
+    objects += placed.size();
+  }
+  CHECK(touching * 2 > objects);
+}
+
+TEST_CASE("synth: flush pairs are boxes in one pose, a level face 0.5-1 mm from the other's", "[synth]") {
+  const std::vector<ObjectModel> cat = catalogue(test::source_path("data/samples/meshes"));
+  std::size_t pairs = 0;
+  for (std::uint64_t seed = 1; seed < 6; ++seed) {
+    const std::vector<Placed> placed = pair_scene(cat, seed);
+    REQUIRE(placed.size() >= 2);
+    for (std::size_t a = 0; a < placed.size(); ++a) {
+      CHECK(placed[a].model->category == "box");
+      for (std::size_t b = a + 1; b < placed.size(); ++b) {
+        const double gap = object_gap(placed[a], surface_samples(*placed[a].model), placed[b],
+                                      surface_samples(*placed[b].model));
+        if (gap < 0.005) {
+          ++pairs;
+          CHECK(gap > 0.0003);
+          CHECK(gap < 0.0012);
+          CHECK(placed[a].T_world_object.linear().isApprox(placed[b].T_world_object.linear(), 1e-9));
+        } else {
+          CHECK(gap > 0.01);  // pairs and singles stand apart
+        }
+      }
+    }
+  }
+  CHECK(pairs >= 5);
 }
 
 TEST_CASE("synth: the sensor model's noise, quantization and dropouts", "[synth]") {
