@@ -115,7 +115,8 @@ TEST_CASE("synth: stacks rest flush on one another, none overlapping, within 0.3
 }
 
 TEST_CASE("synth: piles hold 10-20 objects, 2-4 of them flat, none overlapping, most touching", "[synth]") {
-  const std::vector<ObjectModel> cat = catalogue(test::source_path("data/samples/meshes")), flats = flat_things();
+  // The primitives only: a mesh's surface distance makes a crowded pile slow to place.
+  const std::vector<ObjectModel> cat = catalogue(""), flats = flat_things();
   std::size_t objects = 0, touching = 0;
   // Under the sanitizers (ten times slower) one pile; a crowded one takes seconds to place.
   const std::uint64_t seeds = GEOGRASP_SYNTH_EVERY > 1 ? 1 : 2;
