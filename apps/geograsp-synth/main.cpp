@@ -206,30 +206,29 @@ int stacks(const Options& o) {
   return 0;
 }
 
-// Piles (issue 36): 10-20 objects, 2-4 of them flat things lying on the table, most touching a neighbour.
-int piles(const Options& o) {
-  const std::vector<ObjectModel> cat = catalogue(o.meshes), flats = flat_things();
+// A set of rendered tabletop scenes: scene i placed by `scene` from its seed, written as PREFIX_iii.
+template <typename Scene>
+int tabletop_set(const Options& o, const char* prefix, std::uint64_t sensor_salt, const Scene& scene) {
   int objects_n = 0;
   for (int i = 0; i < o.count; ++i) {
-    const std::vector<Placed> placed = pile_scene(cat, flats, o.seed * 1000003u + std::uint64_t(i));
-    write_tabletop(o, "piles", i, placed, 9000 + std::uint64_t(i));
+    const std::vector<Placed> placed = scene(o.seed * 1000003u + std::uint64_t(i));
+    write_tabletop(o, prefix, i, placed, sensor_salt + std::uint64_t(i));
     objects_n += int(placed.size());
   }
   std::printf("%d scenes in %s: %d objects\n", o.count, o.out.c_str(), objects_n);
   return 0;
 }
 
+// Piles (issue 36): 10-20 objects, 2-4 of them flat things lying on the table, most touching a neighbour.
+int piles(const Options& o) {
+  const std::vector<ObjectModel> cat = catalogue(o.meshes), flats = flat_things();
+  return tabletop_set(o, "piles", 9000, [&](std::uint64_t seed) { return pile_scene(cat, flats, seed); });
+}
+
 // Flush pairs (issue 36): 1-3 pairs of boxes face to face 0.5-1 mm apart, and 0-1 box alone.
 int pairs(const Options& o) {
   const std::vector<ObjectModel> cat = catalogue(o.meshes);
-  int objects_n = 0;
-  for (int i = 0; i < o.count; ++i) {
-    const std::vector<Placed> placed = pair_scene(cat, o.seed * 1000003u + std::uint64_t(i));
-    write_tabletop(o, "pairs", i, placed, 11000 + std::uint64_t(i));
-    objects_n += int(placed.size());
-  }
-  std::printf("%d scenes in %s: %d objects\n", o.count, o.out.c_str(), objects_n);
-  return 0;
+  return tabletop_set(o, "pairs", 11000, [&](std::uint64_t seed) { return pair_scene(cat, seed); });
 }
 
 // A scene again without some of its objects (the clearing trials): the truth

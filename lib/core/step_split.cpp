@@ -28,28 +28,10 @@ struct Ranked {
   bool operator<(const Ranked& o) const { return value < o.value || (value == o.value && index < o.index); }
 };
 
-// The element of rank r (ascending) of v, as nth_element would put there: for a rank near either end,
-// the few elements beyond it kept sorted in a small window, one pass over v; else nth_element (which
-// reorders v).
+// The element of rank r (ascending) of v; v is reordered.
 Ranked at_rank(std::vector<Ranked>& v, std::size_t r) {
-  constexpr std::size_t kWindow = 32;
-  const std::size_t n = v.size(), from_top = n - 1 - r;
-  if (std::min(r, from_top) + 1 > kWindow) {
-    std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(r), v.end());
-    return v[r];
-  }
-  const bool low = r <= from_top;
-  const std::size_t m = (low ? r : from_top) + 1;  // the m smallest (or largest); the last kept is the answer
-  Ranked w[kWindow];
-  std::size_t kept = 0;
-  const auto before = [low](const Ranked& a, const Ranked& b) { return low ? a < b : b < a; };
-  for (const Ranked& x : v) {  // insertion into w, sorted from the extreme inwards
-    if (kept == m && !before(x, w[m - 1])) continue;
-    std::size_t at = kept < m ? kept++ : m - 1;
-    while (at > 0 && before(x, w[at - 1])) w[at] = w[at - 1], --at;
-    w[at] = x;
-  }
-  return w[m - 1];
+  std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(r), v.end());
+  return v[r];
 }
 
 struct Profile {
@@ -265,8 +247,8 @@ std::vector<std::vector<std::uint32_t>> split_at_steps(const std::vector<Vec3>& 
     std::vector<std::vector<std::uint32_t>> pieces(cuts.size() + 1);
     for (std::uint32_t i : c) {
       const double h = double(table.signed_distance(pts[i]));
-      const std::size_t piece = std::size_t(std::upper_bound(cuts.begin(), cuts.end(), h) - cuts.begin());
-      pieces[h == h ? piece : cuts.size()].push_back(i);
+      // A NaN height compares below no cut: the top piece.
+      pieces[std::size_t(std::upper_bound(cuts.begin(), cuts.end(), h) - cuts.begin())].push_back(i);
     }
     for (auto& p : pieces) out.push_back(std::move(p));
   }

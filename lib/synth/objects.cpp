@@ -85,6 +85,37 @@ std::uint64_t mix(std::uint64_t x) {
   x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
   return x ^ (x >> 31);
 }
+// Uniform deviates in [0, 1) from a scene's seed and a salt per kind of scene (splitmix64: the same
+// numbers with every standard library).
+class Uniform {
+ public:
+  Uniform(std::uint64_t seed, std::uint64_t salt) : state_(mix(seed * 0x9e3779b97f4a7c15ull + salt)) {}
+  double operator()() {
+    state_ = mix(state_);
+    return double(state_ >> 11) / 9007199254740992.0;
+  }
+
+ private:
+  std::uint64_t state_;
+};
+
+// What stands on the table so far (stacks, pairs, objects alone) as circles: where another may stand,
+// 1.5 cm or more from each, its centre within +-half.
+class Footprints {
+ public:
+  explicit Footprints(const Eigen::Vector2d& half) : half_(half) {}
+  bool free_at(const Eigen::Vector2d& c, double r) const {
+    for (const auto& [c2, r2] : taken_)
+      if ((c - c2).norm() < r + r2 + 0.015) return false;
+    return std::abs(c.x()) <= half_.x() && std::abs(c.y()) <= half_.y();
+  }
+  void take(const Eigen::Vector2d& c, double r) { taken_.emplace_back(c, r); }
+
+ private:
+  Eigen::Vector2d half_;
+  std::vector<std::pair<Eigen::Vector2d, double>> taken_;  // centre, radius
+};
+
 double gaussian(std::uint64_t seed, std::uint64_t i) {
   const std::uint64_t a = mix(seed * 0x100000001b3ull ^ (2 * i)), b = mix(seed * 0x100000001b3ull ^ (2 * i + 1));
   const double u1 = (double(a >> 11) + 0.5) / 9007199254740992.0, u2 = double(b >> 11) / 9007199254740992.0;
@@ -430,12 +461,8 @@ namespace {
 // Objects scattered on the table (clutter_scene, pile_scene): count in [lo, hi], the first n_flat of
 // them (in [flat_lo, flat_hi], none without flats) drawn from `flats`, the others from the catalogue.
 std::vector<Placed> scatter(const std::vector<ObjectModel>& cat, const std::vector<ObjectModel>& flats,
-                            std::uint64_t state, int lo, int hi, int flat_lo, int flat_hi, double touching,
+                            Uniform uniform, int lo, int hi, int flat_lo, int flat_hi, double touching,
                             const Eigen::Vector2d& half) {
-  auto uniform = [&]() {  // [0, 1), splitmix64: the same numbers with every standard library
-    state = mix(state);
-    return double(state >> 11) / 9007199254740992.0;
-  };
   const int count = lo + int(uniform() * double(hi - lo + 1));
   const int n_flat = flats.empty() ? 0 : flat_lo + int(uniform() * double(flat_hi - flat_lo + 1));
   std::vector<Placed> placed;
@@ -498,7 +525,7 @@ std::vector<Placed> scatter(const std::vector<ObjectModel>& cat, const std::vect
 
 std::vector<Placed> clutter_scene(const std::vector<ObjectModel>& cat, std::uint64_t seed, double touching,
                                   const Eigen::Vector2d& half) {
-  return scatter(cat, {}, mix(seed * 0x9e3779b97f4a7c15ull + 7), 3, 6, 0, 0, touching, half);
+  return scatter(cat, {}, Uniform(seed, 7), 3, 6, 0, 0, touching, half);
 }
 
 std::vector<ObjectModel> flat_things() {
@@ -509,7 +536,7 @@ std::vector<ObjectModel> flat_things() {
 
 std::vector<Placed> pile_scene(const std::vector<ObjectModel>& cat, const std::vector<ObjectModel>& flats,
                                std::uint64_t seed, const Eigen::Vector2d& half) {
-  return scatter(cat, flats, mix(seed * 0x9e3779b97f4a7c15ull + 13), 10, 20, 2, 4, 0.8, half);
+  return scatter(cat, flats, Uniform(seed, 13), 10, 20, 2, 4, 0.8, half);
 }
 
 namespace {
@@ -545,18 +572,9 @@ bool stackable(const ObjectModel& m, const std::string& pose) {
 }  // namespace
 
 std::vector<Placed> stack_scene(const std::vector<ObjectModel>& cat, std::uint64_t seed, const Eigen::Vector2d& half) {
-  std::uint64_t state = mix(seed * 0x9e3779b97f4a7c15ull + 11);
-  auto uniform = [&]() {
-    state = mix(state);
-    return double(state >> 11) / 9007199254740992.0;
-  };
+  Uniform uniform(seed, 11);
   std::vector<Placed> placed;
-  std::vector<std::pair<Eigen::Vector2d, double>> footprints;  // centre, radius of each stack or single
-  auto free_at = [&](const Eigen::Vector2d& c, double r) {
-    for (const auto& [c2, r2] : footprints)
-      if ((c - c2).norm() < r + r2 + 0.015) return false;
-    return std::abs(c.x()) <= half.x() && std::abs(c.y()) <= half.y();
-  };
+  Footprints footprints(half);  // each stack's or single's
   auto pick = [&](bool flat_top, const ObjectModel*& m, Matrix3d& R, std::string& pose) {
     for (int attempt = 0; attempt < 100; ++attempt) {
       m = &cat[std::size_t(uniform() * double(cat.size())) % cat.size()];
@@ -578,7 +596,7 @@ std::vector<Placed> stack_scene(const std::vector<ObjectModel>& cat, std::uint64
       std::string pose;
       if (!pick(stack, m, R, pose)) break;
       const Eigen::Vector2d c((2 * uniform() - 1) * half.x(), (2 * uniform() - 1) * half.y());
-      if (!free_at(c, bound_radius(*m))) continue;
+      if (!footprints.free_at(c, bound_radius(*m))) continue;
       std::vector<Placed> column = {{m, rest(*m, R, c.x(), c.y()), pose}};
       double radius = bound_radius(*m);
       const int height = stack ? 2 + int(uniform() * 3) : 1;
@@ -611,8 +629,8 @@ std::vector<Placed> stack_scene(const std::vector<ObjectModel>& cat, std::uint64
         if (!on) break;
       }
       if (stack && column.size() < 2) continue;
-      if (!free_at(c, radius)) continue;
-      footprints.emplace_back(c, radius);
+      if (!footprints.free_at(c, radius)) continue;
+      footprints.take(c, radius);
       placed.insert(placed.end(), column.begin(), column.end());
       break;
     }
@@ -621,21 +639,12 @@ std::vector<Placed> stack_scene(const std::vector<ObjectModel>& cat, std::uint64
 }
 
 std::vector<Placed> pair_scene(const std::vector<ObjectModel>& cat, std::uint64_t seed, const Eigen::Vector2d& half) {
-  std::uint64_t state = mix(seed * 0x9e3779b97f4a7c15ull + 17);
-  auto uniform = [&]() {
-    state = mix(state);
-    return double(state >> 11) / 9007199254740992.0;
-  };
+  Uniform uniform(seed, 17);
   std::vector<const ObjectModel*> boxes;
   for (const ObjectModel& m : cat)
     if (m.category == "box") boxes.push_back(&m);
   std::vector<Placed> placed;
-  std::vector<std::pair<Eigen::Vector2d, double>> footprints;  // centre, radius of each pair or single
-  auto free_at = [&](const Eigen::Vector2d& c, double r) {
-    for (const auto& [c2, r2] : footprints)
-      if ((c - c2).norm() < r + r2 + 0.015) return false;
-    return std::abs(c.x()) <= half.x() && std::abs(c.y()) <= half.y();
-  };
+  Footprints footprints(half);  // each pair's or single's
   const int pairs = 1 + int(uniform() * 3), singles = int(uniform() * 2);
   for (int k = 0; k < pairs + singles; ++k) {
     const bool pair = k < pairs;
@@ -654,15 +663,15 @@ std::vector<Placed> pair_scene(const std::vector<ObjectModel>& cat, std::uint64_
       const double gap = 0.0005 + 0.0005 * uniform();
       const Eigen::Vector2d c((2 * uniform() - 1) * half.x(), (2 * uniform() - 1) * half.y());
       if (!pair) {
-        if (!free_at(c, bound_radius(a))) continue;
-        footprints.emplace_back(c, bound_radius(a));
+        if (!footprints.free_at(c, bound_radius(a))) continue;
+        footprints.take(c, bound_radius(a));
         placed.push_back({&a, rest(a, R, c.x(), c.y()), pose.name});
         break;
       }
       const Eigen::Vector2d step = R.col(e).head<2>().normalized() * (0.5 * (a.size_m[e] + b.size_m[e]) + gap);
       const double radius = 0.5 * step.norm() + std::max(bound_radius(a), bound_radius(b));
-      if (!free_at(c, radius)) continue;
-      footprints.emplace_back(c, radius);
+      if (!footprints.free_at(c, radius)) continue;
+      footprints.take(c, radius);
       const Eigen::Vector2d ca = c - 0.5 * step, cb = c + 0.5 * step;
       placed.push_back({&a, rest(a, R, ca.x(), ca.y()), pose.name});
       placed.push_back({&b, rest(b, R, cb.x(), cb.y()), pose.name});
