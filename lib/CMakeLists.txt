@@ -31,6 +31,7 @@ add_library(geograsp_core
   core/clusters.cpp
   core/convex_split.cpp
   core/step_split.cpp
+  core/flat_split.cpp
   core/footprints.cpp
   core/outliers.cpp
   core/geometry.cpp

@@ -12,6 +12,7 @@
 #include "core/footprints.hpp"
 #include "core/convex_split.hpp"
 #include "core/step_split.hpp"
+#include "core/flat_split.hpp"
 #include "core/completion.hpp"
 #include "core/crop.hpp"
 #include "core/grasping_areas.hpp"
@@ -350,6 +351,37 @@ void refuse_zup_cloud(const std::vector<Vec3>& pts, const std::vector<std::uint3
 }
 }  // namespace
 
+namespace {
+
+// Stage 3 above the table: Euclidean clusters (or an outside method's); ours, with the completed
+// method, joined by their shadows; with cluster.method = convex, split where they fold inwards, where
+// their outline steps (a flush stack) and where their level tops differ (flat things).
+std::vector<std::vector<std::uint32_t>> objects_above(const std::vector<Vec3>& pts, const std::vector<std::uint32_t>& above,
+                                                      const PointsView& cloud, const Plane& table, const Settings& s,
+                                                      const ClusterMethod& outside_method) {
+  if (outside_method) return tidy(outside_method(pts, above, s.cluster), s.cluster);
+  const int threads = int(s.compute.threads);
+  const std::uint32_t width = cloud.organized() ? cloud.width : 0;
+  std::vector<std::vector<std::uint32_t>> clusters = euclidean_clusters(pts, above, s.cluster, threads, width);
+  if (s.grasp.method == "completed")  // ours; the paper's and the original code's keep the paper's clusters
+    clusters = join_by_shadows(pts, std::move(clusters), table, s.cluster.join_gap_m, s.cluster.join_lift_m);
+  if (s.cluster.method != "convex") return clusters;
+  Support support;
+  support.table = table;
+  support.table_threshold_m = s.table.distance_threshold_m;
+  const Support* held = s.cluster.hang_lift_m > 0 ? &support : nullptr;  // 0: no rejoining
+  clusters = width > 0  // an organized cloud's grid matches its points
+                 ? split_concave(pts, cloud.width, cloud.height, clusters, s.cluster, held, threads)
+                 : split_concave_projected(pts, clusters, s.cluster, held, threads);
+  if (s.cluster.step_min_m > 0)  // ours: objects stacked flush
+    clusters = split_at_steps(pts, std::move(clusters), table, above, s.cluster);
+  if (s.cluster.flat_max_m > 0 && width > 0)  // ours: flat things side by side
+    clusters = split_flat_levels(pts, cloud.width, cloud.height, std::move(clusters), table, s.cluster);
+  return clusters;
+}
+
+}  // namespace
+
 SceneResult compute_grasps(const PointsView& cloud, const CameraFrame& frame, const Settings& requested) {
   // A hand profile assigned by name in C++ brings its values, as --set does.
   const std::optional<Settings> with_profile = detail::with_named_hand_profile(requested);
@@ -407,27 +439,8 @@ SceneResult compute_grasps(const PointsView& cloud, const CameraFrame& frame, co
   // 3. Objects: Euclidean clusters above the table, or the whole cloud.
   t = Clock::now();
   std::vector<std::vector<std::uint32_t>> clusters;
-  if (out.table_source == "ransac" && outside_method) {
-    clusters = tidy(outside_method(pts, above, s.cluster), s.cluster);
-  } else if (out.table_source == "ransac") {
-    clusters = euclidean_clusters(pts, above, s.cluster, int(s.compute.threads), cloud.organized() ? cloud.width : 0);
-    if (s.grasp.method == "completed")  // ours; the paper's and the original code's keep the paper's clusters
-      clusters = join_by_shadows(pts, std::move(clusters), out.table.plane, s.cluster.join_gap_m,
-                                 s.cluster.join_lift_m);
-    if (s.cluster.method == "convex") {  // organized clouds on their image grid, others projected onto one
-      Support support;
-      support.table = out.table.plane;
-      support.table_threshold_m = s.table.distance_threshold_m;
-      const Support* held = s.cluster.hang_lift_m > 0 ? &support : nullptr;  // 0: no rejoining
-      clusters = cloud.organized()  // its grid matches its points
-                     ? split_concave(pts, cloud.width, cloud.height, clusters, s.cluster, held, int(s.compute.threads))
-                     : split_concave_projected(pts, clusters, s.cluster, held, int(s.compute.threads));
-      if (s.cluster.step_min_m > 0)  // ours: objects stacked flush
-        clusters = split_at_steps(pts, std::move(clusters), out.table.plane, above, s.cluster);
-    }
-  }
-  else if (!cropped.empty())
-    clusters.push_back(cropped);
+  if (out.table_source == "ransac") clusters = objects_above(pts, above, cloud, out.table.plane, s, outside_method);
+  else if (!cropped.empty()) clusters.push_back(cropped);
   out.times.clusters_ms = ms_since(t);
 
   // 4-9. Each object (in parallel: objects are independent).

@@ -8,10 +8,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/flat_split.hpp"
 #include "core/step_split.hpp"
 #include "geograsp/config.hpp"
 #include "geograsp/pipeline.hpp"
 #include "helpers.hpp"
+#include "synth/objects.hpp"
 #ifdef GEOGRASP_HAS_LCCP
 #include "lccp/lccp.hpp"
 #endif
@@ -328,6 +330,92 @@ TEST_CASE("step cut: an outline step that a nearer object makes is not cut", "[c
   for (std::uint32_t i = 0; i < cloud.labels.size(); ++i)
     if (cloud.labels[i] >= 2) above.push_back(i);
   CHECK(step_heights(cloud.points, tall->indices, r.table.plane, above, s.cluster).empty());
+}
+
+namespace {
+
+// Flat things (synth::flat_things: lid, notebook, tray, card box) resting at (x, y) on the table, seen
+// as the piles are (0.85 m away, `elevation_deg` above the table, the sensor's noise and quantization).
+struct FlatScene {
+  Cloud cloud;
+  SceneResult result;
+};
+struct Thing {
+  std::string name;
+  double x, y, yaw_rad;
+};
+FlatScene flat_scene(const std::vector<Thing>& things, double elevation_deg, const std::vector<std::string>& overrides = {}) {
+  static const std::vector<synth::ObjectModel> models = synth::flat_things();
+  std::vector<synth::Placed> placed;
+  for (const Thing& t : things) {
+    const auto m = std::find_if(models.begin(), models.end(), [&](const synth::ObjectModel& o) { return o.name == t.name; });
+    REQUIRE(m != models.end());
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(t.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    placed.push_back({&*m, synth::rest(*m, R, t.x, t.y), "standing"});
+  }
+  const synth::Camera cam = synth::side_camera({0, 0.02, 0.04}, 0.85, elevation_deg * M_PI / 180);
+  FlatScene f;
+  f.cloud = synth::render_scene(cam, placed, synth::Table{}, synth::Sensor{});
+  Settings s;
+  s.grasp.method = "paper";
+  for (const auto& o : overrides) apply_override(s, o);
+  f.result = compute_grasps(f.cloud, CameraFrame{}, s);
+  return f;
+}
+
+}  // namespace
+
+TEST_CASE("flat cut: flat things side by side at different heights come apart, and not without the cut", "[clusters]") {
+  // A card box (10 mm) against a notebook (12 mm), and another against a tray (15 mm), as rendered
+  // piles_008 (seed 1) places them, 2-6 mm apart: where they meet, the taller one shows a wall of 2 to
+  // 5 mm, no fold the convex split sees. From 35 to 55 degrees above the table.
+  const std::vector<std::vector<Thing>> scenes = {
+      {{"notebook", -0.0297, -0.0647, 0.167}, {"card_box", -0.0991, 0.0391, -0.963}},
+      {{"tray", -0.1331, -0.1822, 0.949}, {"card_box", -0.2010, -0.1089, -2.821}}};
+  // The convex split alone keeps the tray's pair one from every height, the notebook's from 35 degrees.
+  for (const auto& scene : scenes)
+    for (double elevation_deg : {35.0, 45.0, 55.0}) {
+      INFO("scene " << (&scene - scenes.data()) << ", camera " << elevation_deg << " degrees above the table");
+      const FlatScene cut = flat_scene(scene, elevation_deg);
+      CHECK(cut.result.objects.size() == 2);
+      for (const auto& [label, iou] : test::best_iou_per_label(cut.cloud.labels, cut.result.objects, 2)) {
+        INFO("thing " << label);
+        CHECK(iou > 0.85);
+      }
+      if (scene[0].name == "notebook" && elevation_deg > 40) continue;
+      const FlatScene whole = flat_scene(scene, elevation_deg, {"cluster.flat_max_m=0"});
+      REQUIRE(whole.result.objects.size() == 1);
+      // The merged cluster's two levels: the card box's top, then the other's.
+      Settings s;
+      const std::vector<double> levels = flat_levels(whole.cloud.points, whole.cloud.width, whole.cloud.height,
+                                                     whole.result.objects[0].indices, whole.result.table.plane, s.cluster);
+      REQUIRE(levels.size() == 2);
+      CHECK(levels[0] == Approx(0.010).margin(0.0015));
+      CHECK(levels[1] == Approx(scene[0].name == "tray" ? 0.015 : 0.012).margin(0.0015));
+      s.cluster.flat_step_m = 0.006;  // tops closer than this are one thing
+      CHECK(flat_levels(whole.cloud.points, whole.cloud.width, whole.cloud.height, whole.result.objects[0].indices,
+                        whole.result.table.plane, s.cluster).empty());
+    }
+}
+
+TEST_CASE("flat cut: one notebook, two side by side at one height, a lid and a box stay as they are", "[clusters]") {
+  for (double elevation_deg : {35.0, 55.0}) {
+    INFO("camera " << elevation_deg << " degrees above the table");
+    CHECK(flat_scene({{"notebook", 0, 0, 0.3}}, elevation_deg).result.objects.size() == 1);
+    CHECK(flat_scene({{"lid", 0, 0, 0}}, elevation_deg).result.objects.size() == 1);
+    const std::vector<Thing> twins_at = {{"notebook", -0.0765, 0, 0}, {"notebook", 0.0765, 0, 0}};
+    const FlatScene twins = flat_scene(twins_at, elevation_deg);
+    const FlatScene twins_whole = flat_scene(twins_at, elevation_deg, {"cluster.flat_max_m=0"});
+    CHECK(twins.result.objects.size() == twins_whole.result.objects.size());
+  }
+  // A box (not flat): no levels.
+  Settings s;
+  s.grasp.method = "paper";
+  const synth::Table table;
+  const Cloud on_table = synth::render(test::side_camera(0.6), {box_at({0.08, 0.06, 0.12}, {0, 0, 0})}, &table);
+  const SceneResult r = compute_grasps(on_table, CameraFrame{}, s);
+  REQUIRE(r.objects.size() == 1);
+  CHECK(flat_levels(on_table.points, on_table.width, on_table.height, r.objects[0].indices, r.table.plane, s.cluster).empty());
 }
 
 TEST_CASE("step cut: the shipped stacks (data/samples/stacks) come apart", "[clusters][samples]") {

@@ -75,6 +75,8 @@ struct ClusterSettings {
   double step_min_m = 0.008;       ///< convex: a cluster whose outline steps this much between level plateaus is cut (0: off)
   double step_plateau_m = 0.04;    ///< convex: ... each plateau this tall
   double step_flatness_m = 0.005;  ///< convex: ... and varying by at most this
+  double flat_max_m = 0.02;   ///< convex: a cluster this low (all but 2%) is cut where its level tops differ (0: off)
+  double flat_step_m = 0.002;  ///< convex: ... by this much or more
 };
 
 /// Stages 4-9: one object.
@@ -330,6 +332,16 @@ void for_each_param(S& s, F&& f) {
               0.005, 1});
   f("cluster.step_flatness_m", s.cluster.step_flatness_m,
     ParamSpec{"m", "convex: see cluster.step_min_m; a plateau's outline varies by at most this.", 0, 0.1});
+  f("cluster.flat_max_m", s.cluster.flat_max_m,
+    ParamSpec{"m", "convex, organized clouds: flat things side by side (issue 36). A cluster whose points all but 2% lie "
+                   "within this of the table is cut between its level tops (regions of 50 pixels or more whose 5 x 5 "
+                   "median heights change by under 0.6 mm from pixel to pixel) where their heights differ by "
+                   "cluster.flat_step_m or more; its other pixels join the nearest top, each piece at least "
+                   "cluster.min_points. 0 turns the cut off.",
+              0, 1});
+  f("cluster.flat_step_m", s.cluster.flat_step_m,
+    ParamSpec{"m", "convex: see cluster.flat_max_m; level tops this far apart in height are different things.",
+              0.0005, 1});
   f("cluster.lccp_voxel_m", s.cluster.lccp_voxel_m,
     ParamSpec{"m", "lccp: voxel size of PCL's supervoxels (the octree's leaf).", 0.001, 1});
   f("cluster.lccp_seed_m", s.cluster.lccp_seed_m,
