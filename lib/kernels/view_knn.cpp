@@ -2,6 +2,7 @@
 
 #include "kernels/ball_scan.hpp"
 #include "kernels/parallel.hpp"
+#include "kernels/simd.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -230,18 +231,23 @@ RootSum::RootSum(const std::vector<Vec3>& points, std::size_t terms) {
   scale_ = std::ldexp(1.0, 52 - std::ilogb(bound) - 1);
 }
 
+namespace {
+// Each term rounded to an integer (held exactly in a double below 2^52: adding and taking away 2^52
+// rounds it) and added exactly: the partial sums' order does not matter, so the AVX2 clone's wider
+// vectors give the same sum bit for bit.
+GEOGRASP_AVX2_CLONES double rounded_root_sum(const double* d2, std::size_t count, double scale) {
+  double t[4] = {0, 0, 0, 0};
+  std::size_t i = 0;
+  for (; i + 4 <= count; i += 4)
+    for (int l = 0; l < 4; ++l) t[l] += (std::sqrt(d2[i + l]) * scale + 0x1p52) - 0x1p52;
+  for (; i < count; ++i) t[0] += (std::sqrt(d2[i]) * scale + 0x1p52) - 0x1p52;
+  return (t[0] + t[1]) + (t[2] + t[3]);
+}
+}  // namespace
+
 double RootSum::operator()(const double* a, std::size_t na, const double* b, std::size_t nb) const {
-  // Each term rounded to an integer (held exactly in a double below 2^52: adding
-  // and taking away 2^52 rounds it) and added exactly: the sum stays below 2^53.
-  const auto add = [this](const double* d2, std::size_t count) {
-    double t[4] = {0, 0, 0, 0};  // exact partial sums: their order does not matter
-    std::size_t i = 0;
-    for (; i + 4 <= count; i += 4)
-      for (int l = 0; l < 4; ++l) t[l] += (std::sqrt(d2[i + l]) * scale_ + 0x1p52) - 0x1p52;
-    for (; i < count; ++i) t[0] += (std::sqrt(d2[i]) * scale_ + 0x1p52) - 0x1p52;
-    return (t[0] + t[1]) + (t[2] + t[3]);
-  };
-  const double total = add(a, na) + add(b, nb);
+  // The sum stays below 2^53 (the constructor's scale).
+  const double total = rounded_root_sum(a, na, scale_) + rounded_root_sum(b, nb, scale_);
   if (total < 0x1p53) return total / scale_;
   double plain = 0;  // distances off the scale (non-finite input): the plain sum, NaN or inf
   for (std::size_t i = 0; i < na; ++i) plain += std::sqrt(a[i]);

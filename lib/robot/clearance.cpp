@@ -58,6 +58,30 @@ SceneObstacles::SceneObstacles(const std::vector<Vec3>& points, const std::vecto
     owner_.push_back(owners[i]);
   }
   if (n > 0) cells_.push_back({keys.back(), {std::uint32_t(first), std::uint32_t(n)}});
+  // The column index: cells_ is in (x, y) order, so each column's cells are one run.
+  if (cells_.empty()) return;
+  const auto column_of = [](std::uint64_t key, int shift) { return std::int64_t((key >> shift) & ((1u << 21) - 1)); };
+  std::int64_t x0 = INT64_MAX, x1 = INT64_MIN, y0 = INT64_MAX, y1 = INT64_MIN;
+  for (const auto& [key, range] : cells_) {
+    const std::int64_t x = column_of(key, 42), y = column_of(key, 21);
+    x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+  }
+  const std::int64_t nx = x1 - x0 + 1, ny = y1 - y0 + 1;
+  if (nx * ny > 4 * std::int64_t(cells_.size()) + 1024) return;
+  column_x0_ = x0, column_y0_ = y0, column_nx_ = nx, column_ny_ = ny;
+  column_.assign(std::size_t(nx * ny) + 1, 0);
+  for (const auto& [key, range] : cells_) ++column_[std::size_t((column_of(key, 42) - x0) * ny + (column_of(key, 21) - y0)) + 1];
+  for (std::size_t k = 1; k < column_.size(); ++k) column_[k] += column_[k - 1];
+}
+
+std::pair<std::size_t, std::size_t> SceneObstacles::column(std::int64_t x, std::int64_t y) const {
+  if (column_.empty()) return {0, cells_.size()};
+  // pack() keeps 21 bits of each coordinate, biased by 2^20: the index holds them so.
+  constexpr std::int64_t kBias = 1 << 20, kMask = (1 << 21) - 1;
+  const std::int64_t u = ((x + kBias) & kMask) - column_x0_, v = ((y + kBias) & kMask) - column_y0_;
+  if (u < 0 || v < 0 || u >= column_nx_ || v >= column_ny_) return {0, 0};
+  const std::size_t k = std::size_t(u * column_ny_ + v);
+  return {column_[k], column_[k + 1]};
 }
 
 template <class Excess>
@@ -91,9 +115,11 @@ int SceneObstacles::scan(const Vector3f& lo, const Vector3f& hi, float grown, fl
     for (std::int64_t cx = x0; cx <= x1; ++cx)
       for (std::int64_t cy = y0; cy <= y1; ++cy) {
         const std::uint64_t first = pack(cx, cy, z0), last = pack(cx, cy, z1);
-        auto it = std::lower_bound(cells_.begin(), cells_.end(), first,
+        const auto [begin, end] = column(cx, cy);
+        const auto stop = cells_.begin() + std::ptrdiff_t(end);
+        auto it = std::lower_bound(cells_.begin() + std::ptrdiff_t(begin), stop, first,
                                    [](const std::pair<std::uint64_t, Range>& c, std::uint64_t key) { return c.first < key; });
-        for (; it != cells_.end() && it->first <= last; ++it) {
+        for (; it != stop && it->first <= last; ++it) {
           // A cell whose centre lies farther than `reach` (in the excess's units) holds no point that counts.
           const std::int64_t cz = z0 + std::int64_t(it->first - first);
           if (excess((float(cx) + 0.5f) * size, (float(cy) + 0.5f) * size, (float(cz) + 0.5f) * size) > reach) continue;

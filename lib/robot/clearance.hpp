@@ -53,6 +53,12 @@ class SceneObstacles {
   std::vector<float> x_, y_, z_;  // the points, cell by cell
   std::vector<int> owner_;
   std::vector<std::pair<std::uint64_t, Range>> cells_;  // occupied cells by packed (x, y, z), ascending
+  // The cells of column (x, y): cells_[column_[k] .. column_[k + 1]), k = (x - x0) * ny + (y - y0), over the
+  // occupied columns' bounds (empty when those hold more than four entries a cell: then a search).
+  std::int64_t column_x0_ = 0, column_y0_ = 0, column_nx_ = 0, column_ny_ = 0;
+  std::vector<std::uint32_t> column_;
+  /// The part of cells_ that holds column (x, y), or (with no column index) all of it.
+  std::pair<std::size_t, std::size_t> column(std::int64_t x, std::int64_t y) const;
   /// excess(x, y, z): how far a point lies outside the solid (capsule: squared
   /// distance to its segment); another's point counts at most `grown`, self's at
   /// most `plain`; a cell whose centre's excess passes `reach` is skipped.
