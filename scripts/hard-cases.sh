@@ -20,6 +20,6 @@ for kind in ${kinds//,/ }; do
   ./build/bin/geograsp-synth "$kind" "$out/$kind" --count 40 --seed "$seed" --meshes data/samples/meshes
   echo "== $kind (seed $seed)"
   PYTHONPATH=build/python /usr/bin/python3 scripts/segmentation_eval.py "$out/$kind" --object-min-label 2 \
-    --table-labels 1 --methods "$methods" --json "$out/$kind/segmentation.json"
+    --table-labels 1 --methods "$methods" --group-by group --json "$out/$kind/segmentation.json"
 done
 echo "clouds and counts in $out"

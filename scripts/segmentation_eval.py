@@ -3,7 +3,7 @@
 
 Usage: segmentation_eval.py FOLDER [-c CONFIG.json] [--set key=value]... [--methods euclidean,convex,lccp]
            [--min-iou 0.5] [--table-labels 1-9] [--object-min-label 20] [--json OUT.json] [--per-scene]
-           [--every N] [--object-points LO-HI] [--folds K [--grid key=v1,v2,...]...]
+           [--every N] [--object-points LO-HI] [--group-by FIELD] [--folds K [--grid key=v1,v2,...]...]
 
 Every PCD or PLY file in FOLDER with a `label` field is run through geograsp
 (the Python module: build with -DGEOGRASP_PYTHON=ON, then PYTHONPATH=build/python,
@@ -24,6 +24,10 @@ a sensor of 1/N the resolution, whose objects keep about 1/N^2 of their points
 only the labelled objects of LO to HI points (after --every); the others still
 count as what a predicted object merges. Together they measure small objects.
 Prints one line per scene with --per-scene, then the totals; --json writes both.
+--group-by FIELD also counts the matched objects by the value of FIELD in each
+object of NAME.truth.json beside the scene (geograsp-synth pairs write `group`:
+twin, different, alone); objects without it, or scenes without a truth file,
+count as "(none)".
 --methods runs each cluster.method on every scene (read once) and prints the
 methods side by side: matched, merged, split, missed, and the time per scene
 (the clusters stage, and the whole method) of each, from the same run; lccp
@@ -57,9 +61,10 @@ def parse_range(text: str):
 
 
 def score_scene(truth: np.ndarray, predicted: np.ndarray, min_iou: float, object_min_label: int,
-                object_points=None):
+                object_points=None, matched_labels=None):
     """Counts for one scene; truth and predicted are per-point label arrays of equal length.
-    object_points: (lo, hi) to count only the labelled objects of lo..hi points."""
+    object_points: (lo, hi) to count only the labelled objects of lo..hi points. matched_labels: a
+    dict that gets each counted object's label -> whether it is matched."""
     truth = truth.reshape(-1).astype(np.int64)
     predicted = predicted.reshape(-1).astype(np.int64)
     ids = [int(t) for t in np.unique(truth) if t >= object_min_label]
@@ -79,6 +84,8 @@ def score_scene(truth: np.ndarray, predicted: np.ndarray, min_iou: float, object
         best_iou = 0.0
         for p, both in overlap[t].items():
             best_iou = max(best_iou, both / float(sizes[t] + pred_sizes[p] - both))
+        if matched_labels is not None:
+            matched_labels[t] = best_iou >= min_iou
         if best_iou >= min_iou:
             counts["matched"] += 1
             continue
@@ -93,6 +100,18 @@ def score_scene(truth: np.ndarray, predicted: np.ndarray, min_iou: float, object
                 continue
         counts["missed"] += 1
     return counts
+
+
+def truth_field(cloud_path, field):
+    """label -> the value of `field` of each object in the truth file beside the cloud (NAME.truth.json);
+    empty when there is none or it cannot be read."""
+    path = os.path.splitext(cloud_path)[0] + ".truth.json"
+    try:
+        with open(path) as f:
+            doc = json.load(f)
+        return {int(o["label"]): str(o[field]) for o in doc.get("objects", []) if field in o and "label" in o}
+    except (OSError, ValueError, TypeError, KeyError, AttributeError):
+        return {}
 
 
 def make_settings(geograsp, pairs, config=None):
@@ -153,6 +172,8 @@ def main() -> int:
                     help="organized clouds at every Nth row and column (a sensor of 1/N the resolution)")
     ap.add_argument("--object-points", metavar="LO-HI",
                     help="count only the labelled objects of LO to HI points (e.g. 200-350)")
+    ap.add_argument("--group-by", metavar="FIELD",
+                    help="also count the matched objects by this field of the scenes' truth files")
     ap.add_argument("--folds", type=int, default=0, metavar="K",
                     help="cross-validate the --grid thresholds over K folds of the scenes")
     ap.add_argument("--grid", action="append", default=[], metavar="KEY=V1,V2,...",
@@ -189,6 +210,7 @@ def main() -> int:
     seconds = dict.fromkeys(methods, 0.0)
     clusters_ms = dict.fromkeys(methods, 0.0)
     scenes = {m: [] for m in methods}
+    groups = {m: {} for m in methods}  # --group-by: value -> [objects, matched]
     unread = []
     failed = 0
     for name, path, cloud in labelled_scenes(geograsp, a.folder, unread):
@@ -210,7 +232,15 @@ def main() -> int:
                 print(f"segmentation_eval: {path}: {e}", file=sys.stderr)
                 failed += 1
                 continue
-            c = score_scene(cloud.labels, result.labels, a.min_iou, a.object_min_label, object_points)
+            matched_labels = {}
+            c = score_scene(cloud.labels, result.labels, a.min_iou, a.object_min_label, object_points,
+                            matched_labels)
+            if a.group_by:
+                value_of = truth_field(path, a.group_by)
+                for label, ok in matched_labels.items():
+                    g = groups[m].setdefault(value_of.get(label, "(none)"), [0, 0])
+                    g[0] += 1
+                    g[1] += int(ok)
             c["clusters_ms"] = round(result.timings_ms.get("clusters", 0.0), 3)
             clusters_ms[m] += c["clusters_ms"]
             scenes[m].append({"file": name, **c})
@@ -230,12 +260,20 @@ def main() -> int:
             print(f"{m:10s} {t['matched']:4d}/{t['objects']:<3d} {t['matched'] / max(t['objects'], 1):.3f}"
                   f" {t['merged']:6d} {t['split']:5d} {t['missed']:6d} {t['predicted']:9d}"
                   f" {clusters_ms[m] / k:11.1f} {1000 * seconds[m] / k:7.1f}")
+    if a.group_by:
+        print(f"by {a.group_by}:")
+        for m in methods:
+            parts = [f"{v} {g[1]}/{g[0]} ({g[1] / max(g[0], 1):.3f})" for v, g in sorted(groups[m].items())]
+            print(f"{(m or ''):10s} " + ", ".join(parts))
     if a.json:
         def block(m):
             n = max(total[m]["objects"], 1)
-            return {"total": total[m], "recall": total[m]["matched"] / n, "scenes": scenes[m],
-                    "clusters_ms_per_scene": clusters_ms[m] / max(len(scenes[m]), 1),
-                    "ms_per_scene": 1000 * seconds[m] / max(len(scenes[m]), 1)}
+            b = {"total": total[m], "recall": total[m]["matched"] / n, "scenes": scenes[m],
+                 "clusters_ms_per_scene": clusters_ms[m] / max(len(scenes[m]), 1),
+                 "ms_per_scene": 1000 * seconds[m] / max(len(scenes[m]), 1)}
+            if a.group_by:
+                b["groups"] = {v: {"objects": g[0], "matched": g[1]} for v, g in sorted(groups[m].items())}
+            return b
         doc = {"schema": "geograsp-segmentation-eval/1", "folder": a.folder, "min_iou": a.min_iou,
                "settings": a.set, "every": a.every, "object_points": list(object_points) if object_points else None}
         if methods == [None]:

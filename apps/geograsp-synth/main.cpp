@@ -262,7 +262,7 @@ int rerender(const Options& o, const std::string& truth_path, const std::vector<
       const std::uint32_t label = obj.at("label");
       if (std::count(without.begin(), without.end(), label)) continue;
       placed.push_back({&find(cat, obj.at("name")), cam.T_world_camera * matrix(obj.at("T_camera_object")),
-                        obj.at("pose")});
+                        obj.at("pose"), obj.value("group", "")});
       former.push_back(obj.value("former_label", label));
     }
     Sensor sensor = sensor_of(o, 0);

@@ -665,7 +665,7 @@ std::vector<Placed> pair_scene(const std::vector<ObjectModel>& cat, std::uint64_
       if (!pair) {
         if (!footprints.free_at(c, bound_radius(a))) continue;
         footprints.take(c, bound_radius(a));
-        placed.push_back({&a, rest(a, R, c.x(), c.y()), pose.name});
+        placed.push_back({&a, rest(a, R, c.x(), c.y()), pose.name, "alone"});
         break;
       }
       const Eigen::Vector2d step = R.col(e).head<2>().normalized() * (0.5 * (a.size_m[e] + b.size_m[e]) + gap);
@@ -673,8 +673,9 @@ std::vector<Placed> pair_scene(const std::vector<ObjectModel>& cat, std::uint64_
       if (!footprints.free_at(c, radius)) continue;
       footprints.take(c, radius);
       const Eigen::Vector2d ca = c - 0.5 * step, cb = c + 0.5 * step;
-      placed.push_back({&a, rest(a, R, ca.x(), ca.y()), pose.name});
-      placed.push_back({&b, rest(b, R, cb.x(), cb.y()), pose.name});
+      const char* group = &a == &b ? "twin" : "different";  // the same box twice, drawn so or by chance
+      placed.push_back({&a, rest(a, R, ca.x(), ca.y()), pose.name, group});
+      placed.push_back({&b, rest(b, R, cb.x(), cb.y()), pose.name, group});
       break;
     }
   }
@@ -728,6 +729,7 @@ nlohmann::json truth_json(const Camera& cam, const std::vector<Placed>& objects,
                     {"T_camera_object", rows(T_camera_object)},
                     {"centre_of_mass", vec(T_camera_object * centre_of_mass(m))},
                     {"parts", parts}});
+    if (!objects[k].group.empty()) objs.back()["group"] = objects[k].group;
   }
   return {{"schema", "geograsp-truth/1"},
           {"camera",

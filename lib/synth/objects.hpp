@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "shapes/raycast.hpp"
@@ -51,6 +52,10 @@ struct Placed {
   const ObjectModel* model = nullptr;
   Eigen::Isometry3d T_world_object = Eigen::Isometry3d::Identity();
   std::string pose;
+  std::string group;  ///< what kind of case it is, when a set tells them apart (pairs: twin, different, alone)
+  Placed() = default;
+  Placed(const ObjectModel* m, const Eigen::Isometry3d& T, std::string pose_name, std::string group_name = "")
+      : model(m), T_world_object(T), pose(std::move(pose_name)), group(std::move(group_name)) {}
 };
 
 /// The camera beside the robot, looking down at the table: `distance_m` from

@@ -194,3 +194,28 @@ def test_folds_choose_on_the_other_folds_and_measure_on_the_held_out_one(tmp_pat
     assert seg.main() == 2
     monkeypatch.setattr("sys.argv", ["segmentation_eval.py", str(tmp_path), "--folds", "2", "--grid", "nokey"])
     assert seg.main() == 2
+
+
+def test_group_by_counts_the_matched_objects_by_a_field_of_the_truth_files(tmp_path, capsys, monkeypatch):
+    import json
+    piles = os.path.join(ROOT, "data", "samples", "piles")
+    shutil.copy(os.path.join(piles, "piles_000.pcd"), tmp_path / "piles_000.pcd")
+    truth = json.load(open(os.path.join(piles, "piles_000.truth.json")))
+    flat = {"lid", "notebook", "tray", "card_box"}
+    for o in truth["objects"]:
+        if o["name"] in flat:
+            o["group"] = "flat"
+    json.dump(truth, open(tmp_path / "piles_000.truth.json", "w"))
+    out = tmp_path / "eval.json"
+    monkeypatch.setattr("sys.argv", ["segmentation_eval.py", str(tmp_path), "--object-min-label", "2",
+                                     "--methods", "convex", "--group-by", "group", "--json", str(out)])
+    assert seg.main() == 0
+    assert "by group:" in capsys.readouterr().out
+    d = json.load(open(out))["methods"]["convex"]
+    groups = d["groups"]
+    assert set(groups) == {"flat", "(none)"}
+    flats = sum(1 for o in truth["objects"] if o["name"] in flat)
+    assert groups["flat"]["objects"] == flats
+    assert sum(g["objects"] for g in groups.values()) == d["total"]["objects"]
+    assert sum(g["matched"] for g in groups.values()) == d["total"]["matched"]
+    assert 0 < groups["flat"]["matched"] <= flats

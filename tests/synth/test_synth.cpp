@@ -161,6 +161,9 @@ TEST_CASE("synth: flush pairs are boxes in one pose, a level face 0.5-1 mm from 
           CHECK(gap > 0.0003);
           CHECK(gap < 0.0012);
           CHECK(placed[a].T_world_object.linear().isApprox(placed[b].T_world_object.linear(), 1e-9));
+          // The truth's group: twin when it is the same box twice.
+          CHECK(placed[a].group == placed[b].group);
+          CHECK(placed[a].group == (placed[a].model == placed[b].model ? "twin" : "different"));
         } else {
           CHECK(gap > 0.01);  // pairs and singles stand apart
         }
@@ -168,6 +171,14 @@ TEST_CASE("synth: flush pairs are boxes in one pose, a level face 0.5-1 mm from 
     }
   }
   CHECK(pairs >= 5);
+  // A box alone is "alone", and the truth file carries the groups.
+  const std::vector<Placed> placed = pair_scene(cat, 1);
+  const nlohmann::json truth = truth_json(Camera{}, placed, Table{}, Sensor{}, "meshes");
+  REQUIRE(truth.at("objects").size() == placed.size());
+  for (std::size_t k = 0; k < placed.size(); ++k) {
+    CHECK((placed[k].group == "twin" || placed[k].group == "different" || placed[k].group == "alone"));
+    CHECK(truth.at("objects")[k].at("group") == placed[k].group);
+  }
 }
 
 TEST_CASE("synth: the sensor model's noise, quantization and dropouts", "[synth]") {
