@@ -435,6 +435,31 @@ TEST_CASE("step cut: the shipped stacks (data/samples/stacks) come apart", "[clu
   }
 }
 
+TEST_CASE("flat cut: the shipped pile's card boxes come apart from the notebook and the tray they touch",
+          "[clusters][samples]") {
+  // piles_008: a card box (10 mm) 2-6 mm from a notebook (12 mm), another from a tray (15 mm). Without
+  // the cut each pair is one object, and neither card box is matched.
+  const std::string file = test::source_path("data/samples/piles/piles_008.pcd");
+  const nlohmann::json truth = nlohmann::json::parse(test::read_bytes(test::source_path("data/samples/piles/piles_008.truth.json")));
+  std::vector<std::uint32_t> card_boxes;
+  for (const nlohmann::json& o : truth.at("objects"))
+    if (o.at("name") == "card_box") card_boxes.push_back(o.at("label").get<std::uint32_t>());
+  REQUIRE(card_boxes.size() == 2);
+  const test::Run cut = test::run_file(file, {});
+  const test::Run whole = test::run_file(file, {"cluster.flat_max_m=0"});
+  const auto best = test::best_iou_per_label(cut.loaded.cloud.labels, cut.result.objects, 2);
+  const auto best_whole = test::best_iou_per_label(whole.loaded.cloud.labels, whole.result.objects, 2);
+  for (std::uint32_t label : card_boxes) {
+    INFO("card box " << label);
+    CHECK(best.at(label) > 0.8);
+    CHECK(best_whole.at(label) < 0.5);
+  }
+  std::size_t matched = 0, matched_whole = 0;
+  for (const auto& [label, iou] : best) matched += iou >= 0.5;
+  for (const auto& [label, iou] : best_whole) matched_whole += iou >= 0.5;
+  CHECK(matched == matched_whole + 2);
+}
+
 TEST_CASE("convex split: the shipped piles (data/samples/piles) come apart, their flat things found", "[clusters][samples]") {
   // Two piles of 15 and 12 objects, most touching a neighbour, seven of them flat things 8-15 mm tall
   // (one lid, 8 mm tall, is lost: most of its points lie within the table's 6 mm threshold).
