@@ -116,7 +116,7 @@ Things things_of(const std::vector<Vec3>& pts, std::uint32_t width, std::uint32_
     for (std::size_t k : members[std::size_t(tops[q].region)]) owner[k] = thing_of_region[std::size_t(tops[q].region)];
   for (int g = 0; g < int(t.levels.size()); ++g)
     for (std::size_t k = 0; k < n; ++k)
-      if (owner[k] == g && thing_of_region[std::size_t(region[k])] == g) queue.push_back(k);
+      if (owner[k] == g) queue.push_back(k);
   while (!queue.empty()) {
     const std::size_t k = queue.front();
     queue.pop_front();
