@@ -1,6 +1,7 @@
 #include "core/flat_split.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <deque>
 
 #include "core/clusters.hpp"
@@ -48,7 +49,9 @@ Things things_of(const std::vector<Vec3>& pts, std::uint32_t width, std::uint32_
     x[k] = int(cluster[k] % width - u0), y[k] = int(cluster[k] / width - v0);
     slot[std::size_t(y[k]) * std::size_t(bw) + std::size_t(x[k])] = int(k);
   }
-  auto at = [&](int xx, int yy) { return xx < 0 || yy < 0 || xx >= bw || yy >= bh ? -1 : slot[std::size_t(yy) * std::size_t(bw) + std::size_t(xx)]; };
+  auto at = [&](int xx, int yy) {  // the cluster's point at a pixel of the box, or -1
+    return xx < 0 || yy < 0 || xx >= bw || yy >= bh ? -1 : slot[std::size_t(yy) * std::size_t(bw) + std::size_t(xx)];
+  };
 
   // Smoothed heights: the median over the window's pixels of the cluster.
   std::vector<float> smooth(n), window;

@@ -21,8 +21,8 @@
 namespace geograsp {
 
 constexpr double kFlatLevelTolerance_m = 0.0006;  // neighbours on one level top differ by less (smoothed)
-constexpr std::size_t kFlatTopPoints = 50;         // a region of fewer pixels is no top
-constexpr int kFlatMedianRadius_px = 2;            // the smoothing window: (2 r + 1) pixels square
+constexpr std::size_t kFlatTopPoints = 50;        // a region of fewer pixels is no top
+constexpr int kFlatMedianRadius_px = 2;           // the smoothing window: (2 r + 1) pixels square
 
 /// The levels (heights across `table`, its normal towards the camera) of the things a flat cluster is
 /// cut into, each its lowest top's, ascending; empty when it is not cut (not flat, settings.flat_max_m

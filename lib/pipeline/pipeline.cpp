@@ -356,8 +356,9 @@ namespace {
 // Stage 3 above the table: Euclidean clusters (or an outside method's); ours, with the completed
 // method, joined by their shadows; with cluster.method = convex, split where they fold inwards, where
 // their outline steps (a flush stack) and where their level tops differ (flat things).
-std::vector<std::vector<std::uint32_t>> objects_above(const std::vector<Vec3>& pts, const std::vector<std::uint32_t>& above,
-                                                      const PointsView& cloud, const Plane& table, const Settings& s,
+std::vector<std::vector<std::uint32_t>> objects_above(const std::vector<Vec3>& pts,
+                                                      const std::vector<std::uint32_t>& above, const PointsView& cloud,
+                                                      const Plane& table, const Settings& s,
                                                       const ClusterMethod& outside_method) {
   if (outside_method) return tidy(outside_method(pts, above, s.cluster), s.cluster);
   const int threads = int(s.compute.threads);

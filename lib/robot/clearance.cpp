@@ -70,7 +70,8 @@ SceneObstacles::SceneObstacles(const std::vector<Vec3>& points, const std::vecto
   if (nx * ny > 4 * std::int64_t(cells_.size()) + 1024) return;
   column_x0_ = x0, column_y0_ = y0, column_nx_ = nx, column_ny_ = ny;
   column_.assign(std::size_t(nx * ny) + 1, 0);
-  for (const auto& [key, range] : cells_) ++column_[std::size_t((column_of(key, 42) - x0) * ny + (column_of(key, 21) - y0)) + 1];
+  for (const auto& [key, range] : cells_)
+    ++column_[std::size_t((column_of(key, 42) - x0) * ny + (column_of(key, 21) - y0)) + 1];
   for (std::size_t k = 1; k < column_.size(); ++k) column_[k] += column_[k - 1];
 }
 
@@ -117,8 +118,9 @@ int SceneObstacles::scan(const Vector3f& lo, const Vector3f& hi, float grown, fl
         const std::uint64_t first = pack(cx, cy, z0), last = pack(cx, cy, z1);
         const auto [begin, end] = column(cx, cy);
         const auto stop = cells_.begin() + std::ptrdiff_t(end);
-        auto it = std::lower_bound(cells_.begin() + std::ptrdiff_t(begin), stop, first,
-                                   [](const std::pair<std::uint64_t, Range>& c, std::uint64_t key) { return c.first < key; });
+        auto it =
+            std::lower_bound(cells_.begin() + std::ptrdiff_t(begin), stop, first,
+                             [](const std::pair<std::uint64_t, Range>& c, std::uint64_t key) { return c.first < key; });
         for (; it != stop && it->first <= last; ++it) {
           // A cell whose centre lies farther than `reach` (in the excess's units) holds no point that counts.
           const std::int64_t cz = z0 + std::int64_t(it->first - first);

@@ -1,12 +1,11 @@
 // cluster.method = convex (core/convex_split.hpp) on rendered tabletop scenes
 // with per-point truth: touching objects come apart, single objects stay whole.
-#include <catch2/catch.hpp>
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <map>
-#include <random>
-
 #include <nlohmann/json.hpp>
+#include <random>
 
 #include "core/flat_split.hpp"
 #include "core/step_split.hpp"
@@ -344,11 +343,13 @@ struct Thing {
   std::string name;
   double x, y, yaw_rad;
 };
-FlatScene flat_scene(const std::vector<Thing>& things, double elevation_deg, const std::vector<std::string>& overrides = {}) {
+FlatScene flat_scene(const std::vector<Thing>& things, double elevation_deg,
+                     const std::vector<std::string>& overrides = {}) {
   static const std::vector<synth::ObjectModel> models = synth::flat_things();
   std::vector<synth::Placed> placed;
   for (const Thing& t : things) {
-    const auto m = std::find_if(models.begin(), models.end(), [&](const synth::ObjectModel& o) { return o.name == t.name; });
+    const auto m =
+        std::find_if(models.begin(), models.end(), [&](const synth::ObjectModel& o) { return o.name == t.name; });
     REQUIRE(m != models.end());
     const Eigen::Matrix3d R = Eigen::AngleAxisd(t.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     placed.push_back({&*m, synth::rest(*m, R, t.x, t.y), "standing"});
@@ -387,14 +388,16 @@ TEST_CASE("flat cut: flat things side by side at different heights come apart, a
       REQUIRE(whole.result.objects.size() == 1);
       // The merged cluster's two levels: the card box's top, then the other's.
       Settings s;
-      const std::vector<double> levels = flat_levels(whole.cloud.points, whole.cloud.width, whole.cloud.height,
-                                                     whole.result.objects[0].indices, whole.result.table.plane, s.cluster);
+      const std::vector<double> levels =
+          flat_levels(whole.cloud.points, whole.cloud.width, whole.cloud.height, whole.result.objects[0].indices,
+                      whole.result.table.plane, s.cluster);
       REQUIRE(levels.size() == 2);
       CHECK(levels[0] == Approx(0.010).margin(0.0015));
       CHECK(levels[1] == Approx(scene[0].name == "tray" ? 0.015 : 0.012).margin(0.0015));
       s.cluster.flat_step_m = 0.006;  // tops closer than this are one thing
       CHECK(flat_levels(whole.cloud.points, whole.cloud.width, whole.cloud.height, whole.result.objects[0].indices,
-                        whole.result.table.plane, s.cluster).empty());
+                        whole.result.table.plane, s.cluster)
+                .empty());
     }
 }
 
@@ -415,7 +418,8 @@ TEST_CASE("flat cut: one notebook, two side by side at one height, a lid and a b
   const Cloud on_table = synth::render(test::side_camera(0.6), {box_at({0.08, 0.06, 0.12}, {0, 0, 0})}, &table);
   const SceneResult r = compute_grasps(on_table, CameraFrame{}, s);
   REQUIRE(r.objects.size() == 1);
-  CHECK(flat_levels(on_table.points, on_table.width, on_table.height, r.objects[0].indices, r.table.plane, s.cluster).empty());
+  CHECK(flat_levels(on_table.points, on_table.width, on_table.height, r.objects[0].indices, r.table.plane, s.cluster)
+            .empty());
 }
 
 TEST_CASE("step cut: the shipped stacks (data/samples/stacks) come apart", "[clusters][samples]") {
@@ -440,7 +444,8 @@ TEST_CASE("flat cut: the shipped pile's card boxes come apart from the notebook 
   // piles_008: a card box (10 mm) 2-6 mm from a notebook (12 mm), another from a tray (15 mm). Without
   // the cut each pair is one object, and neither card box is matched.
   const std::string file = test::source_path("data/samples/piles/piles_008.pcd");
-  const nlohmann::json truth = nlohmann::json::parse(test::read_bytes(test::source_path("data/samples/piles/piles_008.truth.json")));
+  const nlohmann::json truth =
+      nlohmann::json::parse(test::read_bytes(test::source_path("data/samples/piles/piles_008.truth.json")));
   std::vector<std::uint32_t> card_boxes;
   for (const nlohmann::json& o : truth.at("objects"))
     if (o.at("name") == "card_box") card_boxes.push_back(o.at("label").get<std::uint32_t>());
