@@ -17,6 +17,13 @@ struct Things {
 
 float median_of(std::vector<float>& v) {
   const std::size_t m = v.size() / 2;
+  if (v.size() % 2 && v.size() <= 25) {  // a window's: the value of rank m, by counting (no branch inside)
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      std::size_t below = 0, up_to = 0;
+      for (std::size_t j = 0; j < v.size(); ++j) below += v[j] < v[i], up_to += v[j] <= v[i];
+      if (below <= m && m < up_to) return v[i];
+    }
+  }
   std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(m), v.end());
   if (v.size() % 2) return v[m];
   return 0.5f * (*std::max_element(v.begin(), v.begin() + std::ptrdiff_t(m)) + v[m]);
