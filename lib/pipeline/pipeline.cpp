@@ -349,9 +349,6 @@ void refuse_zup_cloud(const std::vector<Vec3>& pts, const std::vector<std::uint3
                       "): set input.frame=zup and input.T_zup_camera, the camera pose in that frame (config/haf-zup.json "
                       "is one; scripts/fit_camera_pose.py fits one to an organized cloud)");
 }
-}  // namespace
-
-namespace {
 
 // Stage 3 above the table: Euclidean clusters (or an outside method's); ours, with the completed
 // method, joined by their shadows; with cluster.method = convex, split where they fold inwards, where

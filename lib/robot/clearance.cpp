@@ -18,11 +18,17 @@ std::int64_t cell_index(float v, float inv_cell) {
   return std::int64_t(std::floor(double(v) * double(inv_cell)));
 }
 
-// 21 bits per coordinate: cells of 2 cm cover +-20 km.
+// 21 bits per coordinate, biased by 2^20: cells of 2 cm cover +-20 km. x is the highest, z the lowest.
+constexpr std::int64_t kPackMask = (1 << 21) - 1;
+constexpr int kShiftX = 42, kShiftY = 21;
+std::int64_t packed(std::int64_t v) {
+  return (v + (1 << 20)) & kPackMask;
+}
+std::int64_t unpacked(std::uint64_t key, int shift) {
+  return std::int64_t(key >> shift) & kPackMask;
+}
 std::uint64_t pack(std::int64_t x, std::int64_t y, std::int64_t z) {
-  constexpr std::int64_t kBias = 1 << 20, kMask = (1 << 21) - 1;
-  return (std::uint64_t((x + kBias) & kMask) << 42) | (std::uint64_t((y + kBias) & kMask) << 21) |
-         std::uint64_t((z + kBias) & kMask);
+  return (std::uint64_t(packed(x)) << kShiftX) | (std::uint64_t(packed(y)) << kShiftY) | std::uint64_t(packed(z));
 }
 
 Capsule transformed(const Isometry3d& T, const Capsule& c) {
@@ -60,10 +66,9 @@ SceneObstacles::SceneObstacles(const std::vector<Vec3>& points, const std::vecto
   if (n > 0) cells_.push_back({keys.back(), {std::uint32_t(first), std::uint32_t(n)}});
   // The column index: cells_ is in (x, y) order, so each column's cells are one run.
   if (cells_.empty()) return;
-  const auto column_of = [](std::uint64_t key, int shift) { return std::int64_t((key >> shift) & ((1u << 21) - 1)); };
   std::int64_t x0 = INT64_MAX, x1 = INT64_MIN, y0 = INT64_MAX, y1 = INT64_MIN;
   for (const auto& [key, range] : cells_) {
-    const std::int64_t x = column_of(key, 42), y = column_of(key, 21);
+    const std::int64_t x = unpacked(key, kShiftX), y = unpacked(key, kShiftY);
     x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
   }
   const std::int64_t nx = x1 - x0 + 1, ny = y1 - y0 + 1;
@@ -71,15 +76,13 @@ SceneObstacles::SceneObstacles(const std::vector<Vec3>& points, const std::vecto
   column_x0_ = x0, column_y0_ = y0, column_nx_ = nx, column_ny_ = ny;
   column_.assign(std::size_t(nx * ny) + 1, 0);
   for (const auto& [key, range] : cells_)
-    ++column_[std::size_t((column_of(key, 42) - x0) * ny + (column_of(key, 21) - y0)) + 1];
+    ++column_[std::size_t((unpacked(key, kShiftX) - x0) * ny + (unpacked(key, kShiftY) - y0)) + 1];
   for (std::size_t k = 1; k < column_.size(); ++k) column_[k] += column_[k - 1];
 }
 
 std::pair<std::size_t, std::size_t> SceneObstacles::column(std::int64_t x, std::int64_t y) const {
   if (column_.empty()) return {0, cells_.size()};
-  // pack() keeps 21 bits of each coordinate, biased by 2^20: the index holds them so.
-  constexpr std::int64_t kBias = 1 << 20, kMask = (1 << 21) - 1;
-  const std::int64_t u = ((x + kBias) & kMask) - column_x0_, v = ((y + kBias) & kMask) - column_y0_;
+  const std::int64_t u = packed(x) - column_x0_, v = packed(y) - column_y0_;  // the index holds packed coordinates
   if (u < 0 || v < 0 || u >= column_nx_ || v >= column_ny_) return {0, 0};
   const std::size_t k = std::size_t(u * column_ny_ + v);
   return {column_[k], column_[k + 1]};
