@@ -75,9 +75,54 @@ void sort_by_x_then_y(std::vector<Eigen::Vector2f>& p) {
   p.swap(sorted);
 }
 
+// Akl and Toussaint's filter: the points well inside the octagon of the extremes in x, y, x + y and x - y
+// are no hull vertices, and leave before the sort. "Well": by more than a rounding's worth (a millionth of
+// the octagon's squared extent), so that the chain sees every point it could keep; the hull is the same.
+void drop_inner(std::vector<Eigen::Vector2f>& p) {
+  if (p.size() < 64) return;
+  // The extremes in 8 directions, counter-clockwise from +x.
+  std::size_t best[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  float top[8];
+  auto values = [](const Eigen::Vector2f& q, float* v) {
+    v[0] = q.x(), v[1] = q.x() + q.y(), v[2] = q.y(), v[3] = q.y() - q.x();
+    for (int d = 0; d < 4; ++d) v[d + 4] = -v[d];
+  };
+  values(p[0], top);
+  for (std::size_t i = 1; i < p.size(); ++i) {
+    float v[8];
+    values(p[i], v);
+    for (int d = 0; d < 8; ++d)
+      if (v[d] > top[d]) top[d] = v[d], best[d] = i;
+  }
+  std::vector<Eigen::Vector2f> octagon;
+  for (int d = 0; d < 8; ++d)
+    if (octagon.empty() || p[best[d]] != octagon.back()) octagon.push_back(p[best[d]]);
+  while (octagon.size() > 1 && octagon.front() == octagon.back()) octagon.pop_back();
+  if (octagon.size() < 3) return;
+  // Each edge as a half-plane a x + b y > c (+ margin), padded to 8 with the first.
+  const float extent = top[0] + top[4] + top[2] + top[6];
+  const float margin = 1e-6f * extent * extent;
+  float ea[8], eb[8], ec[8];
+  for (std::size_t k = 0; k < 8; ++k) {
+    const std::size_t j = k < octagon.size() ? k : 0;
+    const Eigen::Vector2f o = octagon[j], e = octagon[(j + 1) % octagon.size()] - o;
+    ea[k] = -e.y(), eb[k] = e.x(), ec[k] = e.x() * o.y() - e.y() * o.x() + margin;
+  }
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const float x = p[i].x(), y = p[i].y();
+    bool inside = true;
+    for (int k = 0; k < 8; ++k) inside &= ea[k] * x + eb[k] * y > ec[k];
+    p[kept] = p[i];
+    kept += inside ? 0 : 1;
+  }
+  p.resize(kept);
+}
+
 }  // namespace
 
 std::vector<Eigen::Vector2f> convex_hull(std::vector<Eigen::Vector2f> p) {
+  drop_inner(p);
   sort_by_x_then_y(p);
   return convex_hull_of_sorted(p);
 }

@@ -145,6 +145,38 @@ TEST_CASE("convex hull: many points sorted by their keys give the hull the compa
   }
 }
 
+TEST_CASE("convex hull: the points well inside the extremes' octagon leave first, and the hull stays the same",
+          "[stages]") {
+  // From 64 points convex_hull drops those inside the octagon of its extremes before sorting. The
+  // reference is the monotone chain over all of them: a disc, a square with points along its edges
+  // (collinear: no vertices), points on a circle (every one a vertex) and a thin sliver.
+  using P2 = Eigen::Vector2f;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-0.05f, 0.05f), turn(0.0f, 6.2831853f);
+  auto reference_hull = [](std::vector<P2> p) {
+    std::sort(p.begin(), p.end(),
+              [](const P2& a, const P2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+    return convex_hull_of_sorted(p);
+  };
+  for (int shape = 0; shape < 4; ++shape)
+    for (std::size_t n : {63u, 64u, 200u, 2000u}) {
+      std::vector<P2> p;
+      for (std::size_t i = 0; i < n; ++i) {
+        const float a = turn(rng), x = u(rng), y = u(rng);
+        if (shape == 0) p.emplace_back(x, y * std::sqrt(std::max(0.0f, 1 - 400 * x * x)));
+        else if (shape == 1) p.emplace_back(i % 3 == 0 ? 0.05f : x, i % 3 == 1 ? -0.05f : y);
+        else if (shape == 2) p.emplace_back(0.04f * std::cos(a), 0.04f * std::sin(a));
+        else p.emplace_back(x, 0.001f * x + 1e-5f * y);
+      }
+      const std::vector<P2> hull = convex_hull(p), reference = reference_hull(p);
+      INFO("shape " << shape << ", " << n << " points");
+      REQUIRE(hull.size() == reference.size());
+      CHECK(hull.size() >= 3);
+      for (std::size_t i = 0; i < hull.size(); ++i) CHECK(hull[i] == reference[i]);
+      if (shape == 2) CHECK(hull.size() > n / 2);  // on a circle most points are vertices: few may leave
+    }
+}
+
 TEST_CASE("RANSAC finds a noisy plane among clutter, the same way every time", "[stages]") {
   std::mt19937 rng(7);
   std::normal_distribution<float> noise(0.0f, 0.002f);
