@@ -20,13 +20,15 @@ struct Hit {
   bool found = false;
   float t = 0;   // distance from the origin along the ray
   P2 normal;     // outward, averaged over the hull's edges near the hit
+  float least_cos = 1;  // between the ray and the normals of the edges within `patch` of the hit
 };
 
 // Where the ray from the origin (inside the hull) along d leaves it, and the
 // hull's outward normal there: the length-weighted mean of the edge normals
 // within `window` of the hit along the perimeter (one edge of a noisy hull is
-// no face).
-Hit leave(const std::vector<P2>& hull, const P2& d, float window) {
+// no face); and the least cosine between d and an edge normal within `patch`
+// (<= window) of the hit: a corner there turns the patch's normals away.
+Hit leave(const std::vector<P2>& hull, const P2& d, float window, float patch) {
   Hit hit;
   const std::size_t n = hull.size();
   for (std::size_t i = 0; i < n && !hit.found; ++i) {
@@ -38,16 +40,21 @@ Hit leave(const std::vector<P2>& hull, const P2& d, float window) {
     if (t <= 0 || s < 0 || s > 1) continue;
     hit = {true, t, P2::Zero()};
     // Walk both ways from the hit, summing edge normals (e rotated clockwise is outward for a CCW hull).
-    P2 sum = P2(e.y(), -e.x()).normalized() * std::max(1e-6f, std::min(window, e.norm()));
+    const P2 en = P2(e.y(), -e.x()).normalized();
+    P2 sum = en * std::max(1e-6f, std::min(window, e.norm()));
+    hit.least_cos = en.dot(d);
+    // Both ways along the perimeter; `gone`: how far the edge j starts from the hit.
     float left = window - (1 - s) * e.norm(), right = window - s * e.norm();
     for (std::size_t j = (i + 1) % n, step = 0; left > 0 && step < n; j = (j + 1) % n, ++step) {
-      const P2 f = hull[(j + 1) % n] - hull[j];
-      sum += P2(f.y(), -f.x()).normalized() * std::min(left, f.norm());
+      const P2 f = hull[(j + 1) % n] - hull[j], fn = P2(f.y(), -f.x()).normalized();
+      sum += fn * std::min(left, f.norm());
+      if (window - left < patch) hit.least_cos = std::min(hit.least_cos, fn.dot(d));
       left -= f.norm();
     }
     for (std::size_t j = (i + n - 1) % n, step = 0; right > 0 && step < n; j = (j + n - 1) % n, ++step) {
-      const P2 f = hull[(j + 1) % n] - hull[j];
-      sum += P2(f.y(), -f.x()).normalized() * std::min(right, f.norm());
+      const P2 f = hull[(j + 1) % n] - hull[j], fn = P2(f.y(), -f.x()).normalized();
+      sum += fn * std::min(right, f.norm());
+      if (window - right < patch) hit.least_cos = std::min(hit.least_cos, fn.dot(d));
       right -= f.norm();
     }
     hit.normal = sum.normalized();
@@ -129,6 +136,8 @@ std::vector<CentreLine> plane_lines(const std::vector<Vec3>& pts, const std::vec
     centre = c + shift.x() * e1 + shift.y() * e2;
   }
   const float window = float(s.normal_window_m);
+  const float patch = float(std::min(s.contact_patch_m, s.normal_window_m));
+  const float patch_cos = float(std::cos(s.contact_max_angle_rad));
   const double tip = s.tip_radius_m, reach = 0.5 * s.max_width_m + s.tip_radius_m;
   double narrowest = 0;
   for (std::int64_t k = 0; k < s.directions; ++k) {
@@ -137,8 +146,9 @@ std::vector<CentreLine> plane_lines(const std::vector<Vec3>& pts, const std::vec
     const Vec3 d = d2.x() * e1 + d2.y() * e2;
     const double tilt = table ? std::abs(double(table->normal.dot(d))) : 0.0;
     if (tilt > std::sin(s.max_tilt_rad)) continue;  // too steep
-    const Hit hi = leave(hull, d2, window), lo = leave(hull, -d2, window);
+    const Hit hi = leave(hull, d2, window, patch), lo = leave(hull, -d2, window, patch);
     if (!hi.found || !lo.found) continue;
+    if (patch > 0 && std::min(hi.least_cos, lo.least_cos) < patch_cos) continue;  // a fingertip on a corner
     const double width = double(hi.t + lo.t);
     if (narrowest == 0 || width < narrowest) narrowest = width;
     if (width > s.max_width_m) continue;

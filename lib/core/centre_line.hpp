@@ -11,10 +11,14 @@
 // (averaged over normal_window_m of its perimeter). Kept: the line whose
 // larger angle to a normal is smallest (plus width_weight x width, so that of
 // two equally antipodal lines the narrower wins), among those that fit the hand
-// (max_width_m), are at most max_tilt_rad steep, and whose fingertips, opened
-// fully and closing along the line, stay above the table. The kept line then
-// moves along the axis to the mean height of the cutting cloud's points that
-// carry its contacts (support_radius_m): the cutting cloud is a slab, and
+// (max_width_m), are at most max_tilt_rad steep, whose fingertips, opened
+// fully and closing along the line, stay above the table, and (ours,
+// contact_patch_m) where no hull edge within that much perimeter of either
+// contact turns further than contact_max_angle_rad from the line: at a box's
+// vertical edge the averaged normal is the corner's bisector, antipodal enough
+// to a diagonal line, and a fingertip there slides off either face. The kept
+// line then moves along the axis to the mean height of the cutting cloud's
+// points that carry its contacts (support_radius_m): the cutting cloud is a slab, and
 // where the cross-section steps inside it (a neck above a shoulder) its hull
 // is the wider one, whose surface lies beside the plane.
 #pragma once
@@ -31,6 +35,8 @@ namespace geograsp {
 struct CentreLineSettings {
   std::int64_t directions = 18;         ///< lines searched over 180 degrees of the cutting plane
   double normal_window_m = 0.02;        ///< hull edges this near a contact (along the perimeter) give its normal
+  double contact_patch_m = 0;           ///< hull edges this near a contact (along the perimeter) are its patch (0: no test)
+  double contact_max_angle_rad = 0.5236;  ///< a line with a patch's edge normal further than this from it is not kept
   double tip_radius_m = 0.012;          ///< fingertips of this radius must stay above the table
   double max_width_m = 0.177;           ///< wider lines do not fit the hand (and the opening of the fingertips)
   double max_tilt_rad = 0.175;          ///< lines at most this steep to the table (when there is one)

@@ -114,6 +114,8 @@ CentreLineSettings line_settings(const GraspSettings& s, const SceneView& scene)
   CentreLineSettings l;
   l.directions = s.line_directions;
   l.normal_window_m = s.line_normal_window_m;
+  l.contact_patch_m = s.line_contact_patch_m;
+  l.contact_max_angle_rad = s.line_contact_max_angle_rad;
   l.max_tilt_rad = s.line_max_tilt_rad;
   l.width_weight_rad_per_m = s.line_width_weight_rad_per_m;
   l.planes = s.line_planes;

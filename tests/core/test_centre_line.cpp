@@ -188,3 +188,44 @@ TEST_CASE("centre line: the line moves to the height of the surface that carries
   REQUIRE(straight.found);
   CHECK(std::abs(straight.support_shift_m) <= 0.0006);
 }
+
+TEST_CASE("centre line: no fingertip on a box's corner (grasp.line_contact_patch_m)", "[centre-line]") {
+  // A 60 x 60 mm box, lines every 5 degrees from its diagonal, all of them kept but for the test: the
+  // diagonal (corner to corner) is among them. With a patch, a line whose contact lies within 4 mm
+  // (along the outline) of a corner is not kept, and the face-on lines are.
+  const std::vector<Vec3> pts = rectangle(0.06f, 0.06f, 0.05f);
+  const Vec3 c(0, 0, 0.05f);
+  // How far a contact is from the nearest corner, along the outline: the smaller of its distances to the
+  // two corners of the face it lies on.
+  auto from_corner = [](const Vec3& p) {
+    const float x = std::abs(p.x()), y = std::abs(p.y());
+    return x > y ? 0.03f - y : 0.03f - x;
+  };
+  CentreLineSettings s;
+  s.keep = 36;
+  s.directions = 36;
+  s.width_weight_rad_per_m = 0;
+  s.contact_patch_m = 0;
+  const std::vector<CentreLine> plain = centre_lines(pts, all(pts), c, Vec3::UnitZ(), Vec3(1, 1, 0), kTable, s);
+  float nearest_plain = 1;
+  for (const CentreLine& l : plain)
+    for (const Vec3& p : l.contacts) nearest_plain = std::min(nearest_plain, from_corner(p));
+  CHECK(nearest_plain < 0.002f);  // without the test a diagonal is among them
+
+  s.contact_patch_m = 0.004;
+  const std::vector<CentreLine> patched = centre_lines(pts, all(pts), c, Vec3::UnitZ(), Vec3(1, 1, 0), kTable, s);
+  REQUIRE(!patched.empty());
+  CHECK(patched.size() < plain.size());
+  for (const CentreLine& l : patched)
+    for (const Vec3& p : l.contacts) CHECK(from_corner(p) > 0.0035f);
+  const Vec3 best = patched.front().direction;
+  CHECK(std::min(angle_deg(best, Vec3::UnitX()), angle_deg(best, Vec3::UnitY())) < 1.0);  // face on
+  // A circle has no corner: its lines all stay.
+  std::vector<Vec3> disc;
+  for (int k = 0; k < 360; ++k)
+    disc.emplace_back(0.03f * std::cos(float(k * M_PI / 180)), 0.03f * std::sin(float(k * M_PI / 180)), 0.05f);
+  s.contact_patch_m = 0;
+  const std::size_t all_lines = centre_lines(disc, all(disc), c, Vec3::UnitZ(), Vec3(1, 1, 0), kTable, s).size();
+  s.contact_patch_m = 0.004;
+  CHECK(centre_lines(disc, all(disc), c, Vec3::UnitZ(), Vec3(1, 1, 0), kTable, s).size() == all_lines);
+}
