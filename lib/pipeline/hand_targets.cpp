@@ -166,23 +166,41 @@ void hand_and_arm_targets(SceneResult& out, const Settings& s, const std::vector
         continue;
       }
       // The first side whose hand clears the scene and that the arm reaches; else the first that clears.
-      std::optional<Option> chosen;
-      for (int r = 0; r < rolls && !(chosen && chosen->reachable); ++r)
-      for (Option& option : options_at(g, o.axis.axis, r)) {
+      auto approach_of = [&](const HandPose& h) {
+        return Approach{s.hand.pregrasp_distance_m, s.grasp.clearance_step_m,   h.opening_m,
+                        h.closing_opening_m,        s.grasp.clearance_margin_m, s.grasp.clearance_self_margin_m};
+      };
+      auto note = [&](const Collision& c) {
+        if (c.with == Collision::kTable)
+          o.blocked_by_table = true;
+        else if (c.with == o.id)
+          itself = true;
+        else if (c.with >= 0)
+          in_way.insert(c.with);
+      };
+      // A side (the thumb on contact 0 or 1) whose tips on the contact line meet something fails at every
+      // roll: it is tested once, and its rolls are skipped.
+      bool dead[2] = {false, false};
+      for (const Option& option : options_at(g, o.axis.axis, 0)) {
         const HandPose& h = *option.grasp.hand;
-        const Approach approach{s.hand.pregrasp_distance_m, s.grasp.clearance_step_m, h.opening_m,
-                                h.closing_opening_m, s.grasp.clearance_margin_m};
-        const Collision c = first_collision(scene, h.T_camera_palm, approach, s.hand, o.id);
-        if (c) {
-          if (c.with == Collision::kTable) o.blocked_by_table = true;
-          else if (c.with == o.id) itself = true;
-          else if (c.with >= 0) in_way.insert(c.with);
-          continue;
-        }
-        plan(option);
-        if (!chosen || (option.reachable && !chosen->reachable)) chosen = option;
-        if (chosen->reachable) break;
+        const Collision c =
+            on_line_tips_collision(scene, h.T_camera_palm, approach_of(h), s.hand, option.grasp.contacts, o.id);
+        if (c) note(c), dead[option.grasp.contacts[0] == g.contacts[0] ? 0 : 1] = true;
       }
+      std::optional<Option> chosen;
+      for (int r = 0; r < rolls && !(chosen && chosen->reachable) && !(dead[0] && dead[1]); ++r)
+        for (Option& option : options_at(g, o.axis.axis, r)) {
+          if (dead[option.grasp.contacts[0] == g.contacts[0] ? 0 : 1]) continue;
+          const HandPose& h = *option.grasp.hand;
+          const Collision c = first_collision(scene, h.T_camera_palm, approach_of(h), s.hand, o.id);
+          if (c) {
+            note(c);
+            continue;
+          }
+          plan(option);
+          if (!chosen || (option.reachable && !chosen->reachable)) chosen = option;
+          if (chosen->reachable) break;
+        }
       if (chosen) kept.push_back(std::move(chosen->grasp));
       else ++o.grasps_rejected;
     }

@@ -111,8 +111,10 @@ int SceneObstacles::scan(const Vector3f& lo, const Vector3f& hi, float grown, fl
   const std::int64_t z0 = cell_index(lo.z(), inv_cell_), z1 = cell_index(hi.z(), inv_cell_);
   if ((x1 - x0 + 1) * (y1 - y0 + 1) * (z1 - z0 + 1) > std::int64_t(cells_.size())) {
     // Larger than the scene: every cell (in the grid's order), the first that holds another's point decides.
-    for (const auto& [key, range] : cells_)
+    for (const auto& [key, range] : cells_) {
       if (const int found = scan_cell(range); found != INT_MAX) return found;
+      if (self_hit) return self;
+    }
   } else {
     // Column by column: the cells of (x, y) from z0 to z1 lie in a run of the sorted cells (z the lowest bits).
     const float size = 1.0f / inv_cell_;
@@ -129,14 +131,15 @@ int SceneObstacles::scan(const Vector3f& lo, const Vector3f& hi, float grown, fl
           const std::int64_t cz = z0 + std::int64_t(it->first - first);
           if (excess((float(cx) + 0.5f) * size, (float(cy) + 0.5f) * size, (float(cz) + 0.5f) * size) > reach) continue;
           if (const int found = scan_cell(it->second); found != INT_MAX) return found;
+          if (self_hit) return self;
         }
       }
   }
   return self_hit ? self : Collision::kNone;
 }
 
-int SceneObstacles::capsule(const Capsule& c, double margin_m, int self, bool with_self) const {
-  const float r = float(c.radius_m + margin_m), r0 = float(c.radius_m);
+int SceneObstacles::capsule(const Capsule& c, double margin_m, int self, bool with_self, double self_margin_m) const {
+  const float r = float(c.radius_m + margin_m), r0 = float(c.radius_m + std::min(self_margin_m, margin_m));
   const Vector3f a = c.a.cast<float>(), ab = (c.b - c.a).cast<float>();
   const float len2 = ab.squaredNorm(), inv_len2 = len2 > 0 ? 1.0f / len2 : 0.0f;
   const Vector3f lo = a.cwiseMin(a + ab) - Vector3f::Constant(r), hi = a.cwiseMax(a + ab) + Vector3f::Constant(r);
@@ -150,19 +153,20 @@ int SceneObstacles::capsule(const Capsule& c, double margin_m, int self, bool wi
   });
 }
 
-int SceneObstacles::box(const SolidBox& b, double margin_m, int self, bool with_self) const {
+int SceneObstacles::box(const SolidBox& b, double margin_m, int self, bool with_self, double self_margin_m) const {
   const Eigen::Matrix3f R = b.T_camera_box.linear().cast<float>();
   const Vector3f c = b.T_camera_box.translation().cast<float>();
   const Vector3f h = b.half_m.cast<float>();
   const Vector3f extent = R.cwiseAbs() * (h.array() + float(margin_m)).matrix();
-  return scan(c - extent, c + extent, float(margin_m), 0.0f, float(margin_m) + 0.8661f / inv_cell_, self, with_self,
-              [&](float x, float y, float z) {
-    const float px = x - c.x(), py = y - c.y(), pz = z - c.z();
-    const float u = R(0, 0) * px + R(1, 0) * py + R(2, 0) * pz;
-    const float v = R(0, 1) * px + R(1, 1) * py + R(2, 1) * pz;
-    const float w = R(0, 2) * px + R(1, 2) * py + R(2, 2) * pz;
-    return std::max(std::max(std::abs(u) - h.x(), std::abs(v) - h.y()), std::abs(w) - h.z());  // beyond the faces
-  });
+  return scan(c - extent, c + extent, float(margin_m), float(std::min(self_margin_m, margin_m)),
+              float(margin_m) + 0.8661f / inv_cell_, self, with_self, [&](float x, float y, float z) {
+                const float px = x - c.x(), py = y - c.y(), pz = z - c.z();
+                const float u = R(0, 0) * px + R(1, 0) * py + R(2, 0) * pz;
+                const float v = R(0, 1) * px + R(1, 1) * py + R(2, 1) * pz;
+                const float w = R(0, 2) * px + R(1, 2) * py + R(2, 2) * pz;
+                return std::max(std::max(std::abs(u) - h.x(), std::abs(v) - h.y()),
+                                std::abs(w) - h.z());  // beyond the faces
+              });
 }
 
 int SceneObstacles::below_table(const Capsule& c) const {
@@ -254,7 +258,7 @@ Collision first_collision(const SceneObstacles& scene, const Isometry3d& T_camer
       for (std::size_t k = 0; k <= f.links.size(); ++k) {
         const Capsule c = transformed(move, k < f.links.size() ? f.links[k] : Capsule{f.tip, f.tip, at_grasp.tip_radius_m});
         int with = scene.below_table(c);
-        if (with == Collision::kNone) with = scene.capsule(c, a.margin_m, self, true);
+        if (with == Collision::kNone) with = scene.capsule(c, a.margin_m, self, true, a.self_margin_m);
         if (with != Collision::kNone) return {with, part};
       }
     }
@@ -262,7 +266,8 @@ Collision first_collision(const SceneObstacles& scene, const Isometry3d& T_camer
   };
   auto palm_hit = [&](const SolidBox& palm, const char* part) -> Collision {
     int with = scene.below_table(palm);
-    if (with == Collision::kNone) with = scene.box(palm, a.margin_m, self, true);  // nor into the grasped object
+    if (with == Collision::kNone)
+      with = scene.box(palm, a.margin_m, self, true, a.self_margin_m);  // nor into its object
     return {with, with == Collision::kNone ? "" : part};
   };
   if (Collision c = palm_hit(at_grasp.palm, "palm")) return c;
@@ -287,6 +292,21 @@ Collision first_collision(const SceneObstacles& scene, const Isometry3d& T_camer
   for (int k = 1; k <= steps; ++k) {
     const Isometry3d move(Eigen::Translation3d(back * (a.pregrasp_distance_m * k / steps)));
     if (Collision c = fingers_hit(move, "approach")) return c;
+  }
+  return {};
+}
+
+Collision on_line_tips_collision(const SceneObstacles& scene, const Isometry3d& T_camera_palm, const Approach& a,
+                                 const HandSettings& hand, const std::array<Vec3, 2>& contacts, int self) {
+  const HandSolid at_grasp = hand_solid(T_camera_palm, a.preshape_opening_m, hand);
+  const Vector3d p = contacts[0].cast<double>(), u = (contacts[1] - contacts[0]).cast<double>().normalized();
+  for (const FingerSolid& f : at_grasp.fingers) {
+    const Vector3d q = f.tip - p;
+    if ((q - q.dot(u) * u).norm() > 1e-5) continue;  // off the line: it turns with the hand
+    const Capsule c{f.tip, f.tip, at_grasp.tip_radius_m};
+    int with = scene.below_table(c);
+    if (with == Collision::kNone) with = scene.capsule(c, a.margin_m, self, true, a.self_margin_m);
+    if (with != Collision::kNone) return {with, "finger"};
   }
   return {};
 }

@@ -34,12 +34,12 @@ class SceneObstacles {
   SceneObstacles(const std::vector<Vec3>& points, const std::vector<int>& owners, const std::optional<Plane>& table,
                  float cell_m = 0.02f);
 
-  /// What the capsule (box) meets: another's point (an object's id, or
-  /// kUnsegmented) within margin_m of it, the lowest such owner in the first
-  /// cell that holds one; else, with `with_self`, `self` when a point of self
-  /// lies inside it; else kNone.
-  int capsule(const Capsule& c, double margin_m, int self, bool with_self) const;
-  int box(const SolidBox& b, double margin_m, int self, bool with_self) const;
+  /// What the capsule (box) meets first, cell by cell: another's point (an
+  /// object's id, or kUnsegmented) within margin_m of it, the lowest such owner
+  /// of the cell; or, with `with_self`, `self` when a point of self lies within
+  /// self_margin_m (at most margin_m) of it; kNone when neither is found.
+  int capsule(const Capsule& c, double margin_m, int self, bool with_self, double self_margin_m = 0) const;
+  int box(const SolidBox& b, double margin_m, int self, bool with_self, double self_margin_m = 0) const;
   /// Below the table plane (kTable), or kNone; no table: kNone.
   int below_table(const Capsule& c) const;
   int below_table(const SolidBox& b) const;
@@ -79,21 +79,31 @@ std::size_t add_support_columns(std::vector<Vec3>& points, std::vector<int>& own
 
 /// How a hand approaches and closes: the pre-grasp's distance back along X_H,
 /// the step between tested poses, the tip-centre openings at the pre-shape and
-/// where the tips touch, the margin against points.
+/// where the tips touch, the margin against points, and against the grasped
+/// object's own points (the palm and the fingers at the pre-shape).
 struct Approach {
   double pregrasp_distance_m = 0.10, step_m = 0.01;
   double preshape_opening_m = 0, closing_opening_m = 0;
   double margin_m = 0.004;
+  double self_margin_m = 0;
 };
 
 /// The first collision of the hand at T_camera_palm (its grasp pose) with the
 /// scene, `self` being the grasped object: the palm and the fingers at the
 /// pre-shape, the tips along their closing paths, then the hand at the
 /// pre-shape at poses back along X_H to the pre-grasp. The fingers at the
-/// pre-shape, and the palm, must also clear `self`'s own points (with: self).
+/// pre-shape, and the palm, must also clear `self`'s own points by
+/// self_margin_m (with: self).
 /// Tests are ordered cheap and likely first; the approach's palm is the box it
 /// sweeps, its fingers poses every step_m.
 Collision first_collision(const SceneObstacles& scene, const Eigen::Isometry3d& T_camera_palm, const Approach& approach,
                           const HandSettings& hand, int self);
+
+/// What the tips that lie on the line through `contacts` (within 0.01 mm: the Allegro's thumb at its
+/// pre-shape, a gripper's pads) meet at the grasp pose, as first_collision tests them. Turning the
+/// hand about that line leaves them where they are: one test answers for every roll of this side.
+Collision on_line_tips_collision(const SceneObstacles& scene, const Eigen::Isometry3d& T_camera_palm,
+                                 const Approach& approach, const HandSettings& hand,
+                                 const std::array<Vec3, 2>& contacts, int self);
 
 }  // namespace geograsp

@@ -39,7 +39,7 @@ std::size_t lines(const std::string& s) {
 
 TEST_CASE("cli: a real scene to JSON on stdout", "[cli]") {
   Sandbox box;
-  const Result r = box.cli("grasp " + test::sample("osd_learn0.pcd"));
+  const Result r = box.cli("grasp " + test::sample("osd_learn27_quarter.pcd"));
   CHECK(r.status == 0);
   const auto doc = nlohmann::json::parse(r.out);
   CHECK(doc["schema"] == "geograsp/1");
@@ -51,7 +51,7 @@ TEST_CASE("cli: a real scene to JSON on stdout", "[cli]") {
 
 TEST_CASE("cli: -o, --labels-out, several clouds, table format", "[cli]") {
   Sandbox box;
-  Result r = box.cli("grasp " + test::sample("osd_learn0.pcd") + " " + test::sample("milk.pcd") + " -o " +
+  Result r = box.cli("grasp " + test::sample("osd_learn27_quarter.pcd") + " " + test::sample("milk.pcd") + " -o " +
                      box.file("out.json") + " --labels-out " + box.file("{name}.labels.pcd") + " -q");
   CHECK(r.status == 0);
   CHECK(r.out.empty());
@@ -59,13 +59,13 @@ TEST_CASE("cli: -o, --labels-out, several clouds, table format", "[cli]") {
   const auto doc = nlohmann::json::parse(read_bytes(box.file("out.json")));
   REQUIRE(doc["clouds"].size() == 2);
   CHECK(doc["clouds"][1]["input"]["path"] == test::sample("milk.pcd"));
-  const geograsp::LoadedCloud labels = geograsp::read_cloud(box.file("osd_learn0.labels.pcd"));
+  const geograsp::LoadedCloud labels = geograsp::read_cloud(box.file("osd_learn27_quarter.labels.pcd"));
   CHECK(labels.cloud.organized());
   CHECK(std::count(labels.cloud.labels.begin(), labels.cloud.labels.end(), 2u) ==
         doc["clouds"][0]["objects"][0]["points"].get<long>());
   CHECK(geograsp::read_cloud(box.file("milk.labels.pcd")).cloud.size() == 13704);
 
-  r = box.cli("grasp " + test::sample("osd_learn0.pcd") + " --format table");
+  r = box.cli("grasp " + test::sample("osd_learn27_quarter.pcd") + " --format table");
   CHECK(r.status == 0);
   CHECK(r.out.find("status") != std::string::npos);
   CHECK(lines(r.out) == 4);  // title, header, two objects

@@ -156,7 +156,7 @@ TEST_CASE("completed: the mirrored object's centre lies nearer the true one than
 
 TEST_CASE("completed (the default) holds where the paper's method does not, on bundled objects", "[truth][method]") {
   // One of each basic kind and pose family; scored by closing the hand on the true shape.
-  std::size_t paper_holds = 0, ours_holds = 0, ours_clear = 0, n = 0;
+  std::size_t paper_holds = 0, ours_holds = 0, ours_clear = 0, ours_given = 0, n = 0;
   for (const std::string name : {"coke_standing", "coke_lying_z", "chips_lying_x", "milk_on_side_yaw45",
                                  "cracker_box_standing_yaw90", "juice_on_back", "pink_ball_standing",
                                  "sugar_box_standing", "tomato_soup_can_lying_yaw45", "mustard_bottle_standing"}) {
@@ -168,17 +168,24 @@ TEST_CASE("completed (the default) holds where the paper's method does not, on b
     const auto p = geograsp::score_against_truth(truth, paper.loaded.cloud, paper.result, paper.settings);
     const auto o = geograsp::score_against_truth(truth, ours.loaded.cloud, ours.result, ours.settings);
     INFO(name << ": " << o["per_object"].dump());
-    CHECK(o["objects"][0]["success_without_collisions"].get<bool>());  // holds (its hand is another test's)
+    // Each grasp given holds; an object may instead be blocked, its hand meeting the object itself.
+    const bool given = o["objects"][0]["grasp_given"].get<bool>();
+    if (given) CHECK(o["objects"][0]["success_without_collisions"].get<bool>());
+    else CHECK(ours.result.objects[0].status == geograsp::ObjectStatus::blocked);
     paper_holds += p["objects"][0]["success_without_collisions"].get<bool>();
     ours_holds += o["objects"][0]["success_without_collisions"].get<bool>();
     ours_clear += o["objects"][0]["success"].get<bool>();
+    ours_given += given;
     ++n;
   }
-  CHECK(ours_holds == n);
+  CHECK(ours_holds == ours_given);
   CHECK(paper_holds <= n / 2);
-  // With the hand's collisions counted: the cracker box standing turned 90 degrees is grasped across its
-  // 6 cm, and its completed back lies 3 mm short of the true one: a fingertip at the pre-shape touches it.
-  CHECK(ours_clear >= n - 1);
+  // The cracker box standing turned 90 degrees is grasped across its 6 cm, and its completed back lies 3 mm
+  // short of the true one: until grasp.clearance_self_margin_m it was given a grasp whose fingertip at the
+  // pre-shape touched its true back; with the 2 mm margin it is blocked instead. Every other one holds and
+  // clears the scene.
+  CHECK(ours_given >= n - 1);
+  CHECK(ours_clear == ours_given);
 }
 
 TEST_CASE("completed: on the Horn standing, the line moves down to the shoulder it touches, and holds", "[truth][method]") {

@@ -207,7 +207,7 @@ Eigen::Matrix4d fk(const nlohmann::json& lengths, const nlohmann::json& q) {
 
 TEST_CASE("real scenes: every grasp's arm solution reproduces its palm pose", "[hand][arm][real]") {
   const std::vector<std::pair<std::string, std::string>> scenes = {
-      {"osd_learn0.pcd", ""}, {"osd_learn20.pcd", ""}, {"osd_learn28.pcd", ""}, {"osd_learn33.pcd", ""},
+      {"osd_learn27_quarter.pcd", ""}, {"osd_learn20.pcd", ""}, {"osd_learn28.pcd", ""}, {"osd_learn33.pcd", ""},
       {"osd_learn40.pcd", ""}, {"milk.pcd", ""}, {"gpd_table_mug.pcd", ""}, {"table_scene_mug_stereo_textured.pcd", ""},
       {"haf_table1_zup.pcd", "config/haf-zup.json"}, {"haf_object1_zup.pcd", "config/haf-object-zup.json"}};
   int all_reachable = 0, all_grasps = 0;

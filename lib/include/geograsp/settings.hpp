@@ -124,6 +124,7 @@ struct GraspSettings {
   double centre_slice_m = 0.005;              ///< slices of the volume whose centroid is the centre
   bool clearance = true;                  ///< keep the best grasp whose hand clears the observed scene
   double clearance_margin_m = 0.004;      ///< ... the hand grown by this against the scene's points
+  double clearance_self_margin_m = 0.002;  ///< ... the palm and pre-shape fingers by this against the object's own
   bool clearance_columns = true;          ///< ... each object standing as a solid down to the table
   std::int64_t clearance_candidates = 32; ///< ... trying at most this many grasps per object, best first
   bool level_lines = true;                ///< ... then lines in level slices through the centre (completed)
@@ -485,6 +486,12 @@ void for_each_param(S& s, F&& f) {
   f("grasp.clearance_margin_m", s.grasp.clearance_margin_m,
     ParamSpec{"m", "The hand is grown by this against the scene's points (sensor noise, a point's spacing).", 0,
               0.05});
+  f("grasp.clearance_self_margin_m", s.grasp.clearance_self_margin_m,
+    ParamSpec{"m",
+              "The palm and the fingers at the pre-shape (at the grasp and along the approach) are grown by this "
+              "against the grasped object's own points, seen and mirrored (at most grasp.clearance_margin_m; "
+              "the tips' closing paths are meant to meet it and are not tested against it).",
+              0, 0.05});
   f("grasp.clearance_columns", s.grasp.clearance_columns,
     ParamSpec{"", "With grasp.clearance: every object (the grasped one too) stands as a solid from its seen and "
                   "mirrored points down to the table: on the rim of its footprint (5 mm cells on the table), "
