@@ -76,8 +76,8 @@ void sort_by_x_then_y(std::vector<Eigen::Vector2f>& p) {
 }
 
 // Akl and Toussaint's filter: the points well inside the octagon of the extremes in x, y, x + y and x - y
-// are no hull vertices, and leave before the sort. "Well": by more than a rounding's worth (a millionth of
-// the octagon's squared extent), so that the chain sees every point it could keep; the hull is the same.
+// are no hull vertices, and leave before the sort. "Well": by more than a rounding's worth (1e-5 of the
+// octagon's squared extent), so that the chain sees every point it could keep; the hull is the same.
 void drop_inner(std::vector<Eigen::Vector2f>& p) {
   if (p.size() < 64) return;
   // The extremes in 8 directions, counter-clockwise from +x.
@@ -99,18 +99,21 @@ void drop_inner(std::vector<Eigen::Vector2f>& p) {
     if (octagon.empty() || p[best[d]] != octagon.back()) octagon.push_back(p[best[d]]);
   while (octagon.size() > 1 && octagon.front() == octagon.back()) octagon.pop_back();
   if (octagon.size() < 3) return;
-  // Each edge as a half-plane a x + b y > c (+ margin), padded to 8 with the first.
+  // Each edge as a half-plane a x + b y > c (+ margin), padded to 8 with the first, in coordinates
+  // relative to the octagon's first vertex (so that rounding scales with the extent, not with the
+  // distance from the origin).
   const float extent = top[0] + top[4] + top[2] + top[6];
-  const float margin = 1e-6f * extent * extent;
+  const float margin = 1e-5f * extent * extent;
+  const Eigen::Vector2f origin = octagon[0];
   float ea[8], eb[8], ec[8];
   for (std::size_t k = 0; k < 8; ++k) {
     const std::size_t j = k < octagon.size() ? k : 0;
-    const Eigen::Vector2f o = octagon[j], e = octagon[(j + 1) % octagon.size()] - o;
+    const Eigen::Vector2f o = octagon[j] - origin, e = octagon[(j + 1) % octagon.size()] - octagon[j];
     ea[k] = -e.y(), eb[k] = e.x(), ec[k] = e.x() * o.y() - e.y() * o.x() + margin;
   }
   std::size_t kept = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    const float x = p[i].x(), y = p[i].y();
+    const float x = p[i].x() - origin.x(), y = p[i].y() - origin.y();
     bool inside = true;
     for (int k = 0; k < 8; ++k) inside &= ea[k] * x + eb[k] * y > ec[k];
     p[kept] = p[i];
