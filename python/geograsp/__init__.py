@@ -390,7 +390,22 @@ class Result:
 
 # ---------------------------------------------------------------- the method
 
-def compute_grasps(points, colors=None, settings: Optional[Settings] = None, *, organized=None,
+def _settings_of(settings) -> Settings:
+    if settings is None:
+        return Settings()
+    if isinstance(settings, Settings):
+        return settings.copy()
+    if isinstance(settings, dict):
+        if all(isinstance(k, str) and "." in k for k in settings):
+            s = Settings()
+            for key, value in settings.items():
+                s.set(key, value)
+            return s
+        return Settings.from_json(settings)
+    raise TypeError("settings: a geograsp.Settings or a dict, not %s" % type(settings).__name__)
+
+
+def compute_grasps(points, colors=None, settings=None, *, organized=None,
                    frame: str = "camera", T_zup_camera=None, name: str = "numpy") -> Result:
     """Segments the scene and computes grasps for every object.
 
@@ -399,7 +414,9 @@ def compute_grasps(points, colors=None, settings: Optional[Settings] = None, *, 
     colors: None, uint8 RGB (N, 3) / (H, W, 3), or packed 0xAARRGGBB uint32 (N,) / (H, W):
         checked (one per point) and named in the document's input fields; the
         method itself uses the geometry alone.
-    settings: a :class:`Settings` (default: config/default.json's values).
+    settings: a :class:`Settings` (default: config/default.json's values), or a dict:
+        dotted keys (``{"grasp.method": "paper"}``, as ``--set``) or nested by section
+        (``{"grasp": {"method": "paper"}}``, as a configuration file), applied on the defaults.
     organized: None (organized when the array is H x W x 3), False, or (height, width)
         for an N x 3 array in row order.
     frame: "camera" (x right, y down, z forward) or "zup" (a robot frame with z up;
@@ -409,7 +426,7 @@ def compute_grasps(points, colors=None, settings: Optional[Settings] = None, *, 
     while the method runs, so Python threads can compute at once.
     Raises InputError for unusable points, ConfigError for bad settings.
     """
-    s = settings.copy() if settings is not None else Settings()
+    s = _settings_of(settings)
     viewpoint = None
     fmt, fields = "numpy", ["x", "y", "z"] + ([] if colors is None else ["rgba"])
     if isinstance(points, Cloud):

@@ -176,6 +176,19 @@ def test_settings_keys_validation_and_profiles():
     assert f.to_dict() == default
 
 
+def test_settings_as_a_dict(osd33, osd33_result):
+    # Dotted keys (as --set) or nested by section (as a file), on the defaults; the same result as Settings.
+    dotted = geograsp.compute_grasps(osd33, settings={"output.timings": False})
+    nested = geograsp.compute_grasps(osd33, settings={"output": {"timings": False}})
+    assert objects_of(dotted) == objects_of(osd33_result) == objects_of(nested)
+    paper = geograsp.compute_grasps(osd33, settings={"grasp.method": "paper", "output.timings": False})
+    assert objects_of(paper) != objects_of(osd33_result)
+    with pytest.raises(geograsp.ConfigError, match="grasp.nope"):
+        geograsp.compute_grasps(osd33, settings={"grasp.nope": 1})
+    with pytest.raises(TypeError, match="settings"):
+        geograsp.compute_grasps(osd33, settings=["grasp.method=paper"])
+
+
 def test_zup_frame_needs_its_pose(osd33):
     with pytest.raises(geograsp.ConfigError, match="T_zup_camera"):
         geograsp.compute_grasps(osd33.points, frame="zup")
