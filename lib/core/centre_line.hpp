@@ -35,7 +35,7 @@ namespace geograsp {
 struct CentreLineSettings {
   std::int64_t directions = 18;         ///< lines searched over 180 degrees of the cutting plane
   double normal_window_m = 0.02;        ///< hull edges this near a contact (along the perimeter) give its normal
-  double contact_patch_m = 0;           ///< hull edges this near a contact (along the perimeter) are its patch (0: no test)
+  double contact_patch_m = 0;  ///< hull edges this near a contact (along the perimeter) are its patch (0: no test)
   double contact_max_angle_rad = 0.5236;  ///< a line with a patch's edge normal further than this from it is not kept
   double tip_radius_m = 0.012;          ///< fingertips of this radius must stay above the table
   double max_width_m = 0.177;           ///< wider lines do not fit the hand (and the opening of the fingertips)

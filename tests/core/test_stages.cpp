@@ -165,10 +165,14 @@ TEST_CASE("convex hull: the points well inside the extremes' octagon leave first
       const P2 far = shape >= 4 ? P2(1.5f, -1.2f) : P2(0, 0);
       for (std::size_t i = 0; i < n; ++i) {
         const float a = turn(rng), x = u(rng), y = u(rng);
-        if (shape % 4 == 0) p.emplace_back(x, y * std::sqrt(std::max(0.0f, 1 - 400 * x * x)));
-        else if (shape % 4 == 1) p.emplace_back(i % 3 == 0 ? 0.05f : x, i % 3 == 1 ? -0.05f : y);
-        else if (shape % 4 == 2) p.emplace_back(0.04f * std::cos(a), 0.04f * std::sin(a));
-        else p.emplace_back(x, 0.001f * x + 1e-5f * y);
+        if (shape % 4 == 0)
+          p.emplace_back(x, y * std::sqrt(std::max(0.0f, 1 - 400 * x * x)));
+        else if (shape % 4 == 1)
+          p.emplace_back(i % 3 == 0 ? 0.05f : x, i % 3 == 1 ? -0.05f : y);
+        else if (shape % 4 == 2)
+          p.emplace_back(0.04f * std::cos(a), 0.04f * std::sin(a));
+        else
+          p.emplace_back(x, 0.001f * x + 1e-5f * y);
         p.back() += far;
       }
       const std::vector<P2> hull = convex_hull(p), reference = reference_hull(p);

@@ -170,8 +170,10 @@ TEST_CASE("completed (the default) holds where the paper's method does not, on b
     INFO(name << ": " << o["per_object"].dump());
     // Each grasp given holds; an object may instead be blocked, its hand meeting the object itself.
     const bool given = o["objects"][0]["grasp_given"].get<bool>();
-    if (given) CHECK(o["objects"][0]["success_without_collisions"].get<bool>());
-    else CHECK(ours.result.objects[0].status == geograsp::ObjectStatus::blocked);
+    if (given)
+      CHECK(o["objects"][0]["success_without_collisions"].get<bool>());
+    else
+      CHECK(ours.result.objects[0].status == geograsp::ObjectStatus::blocked);
     paper_holds += p["objects"][0]["success_without_collisions"].get<bool>();
     ours_holds += o["objects"][0]["success_without_collisions"].get<bool>();
     ours_clear += o["objects"][0]["success"].get<bool>();

@@ -113,8 +113,8 @@ struct GraspSettings {
   double view_cell_rad = 0.003;
   std::int64_t line_directions = 18;  ///< lines through the centre searched over 180 degrees
   double line_normal_window_m = 0.02;  ///< hull edges this near a contact give its normal
-  double line_contact_patch_m = 0.004;          ///< hull edges this near a contact: a fingertip's patch
-  double line_contact_max_angle_rad = 0.5236;   ///< lines with a patch edge turned further than this are not kept
+  double line_contact_patch_m = 0.004;         ///< hull edges this near a contact: a fingertip's patch
+  double line_contact_max_angle_rad = 0.5236;  ///< lines with a patch edge turned further than this are not kept
   double line_max_tilt_rad = 0.175;    ///< lines at most this steep to the table
   double line_width_weight_rad_per_m = 1.0;  ///< cost = worst closure angle + this x width
   std::int64_t line_planes = 5;               ///< cutting planes searched around the centre
@@ -444,13 +444,15 @@ void for_each_param(S& s, F&& f) {
                    "into the contact's normal.",
               0.0005, 0.1, true});
   f("grasp.line_contact_patch_m", s.grasp.line_contact_patch_m,
-    ParamSpec{"m", "completed: the cross-section hull's edges this near a contact, along its perimeter, are its "
-                   "fingertip's patch; a line is not kept where a patch's edge normal turns further than "
-                   "grasp.line_contact_max_angle_rad from it (a box's corner). 0: no test.",
+    ParamSpec{"m",
+              "completed: the cross-section hull's edges this near a contact, along its perimeter, are its "
+              "fingertip's patch; a line is not kept where a patch's edge normal turns further than "
+              "grasp.line_contact_max_angle_rad from it (a box's corner). 0: no test.",
               0, 0.1});
   f("grasp.line_contact_max_angle_rad", s.grasp.line_contact_max_angle_rad,
-    ParamSpec{"rad", "completed: a line is not kept where an edge normal of a contact's patch "
-                     "(grasp.line_contact_patch_m) lies further than this from it.",
+    ParamSpec{"rad",
+              "completed: a line is not kept where an edge normal of a contact's patch "
+              "(grasp.line_contact_patch_m) lies further than this from it.",
               0, 1.5708});
   f("grasp.line_max_tilt_rad", s.grasp.line_max_tilt_rad,
     ParamSpec{"rad", "completed: lines through the centre at most this steep to the table.", 0, 1.5708});
