@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -56,12 +57,20 @@ std::vector<std::string> objects_named(const std::set<int>& ids) {
 }
 
 // Why no grasp was kept: what the hands met, and which neighbours the contact lines ran on behind.
+// `squeezed`: set when every hand tested was wider than the hand opens (its pre-shape squeezed to `opening_m`).
 std::string blocked_message(const ObjectResult& o, std::size_t tried, bool itself, const std::set<int>& met,
-                            const std::set<int>& behind, std::size_t hidden) {
+                            const std::set<int>& behind, std::size_t hidden, std::optional<double> squeezed) {
   std::ostringstream m;
   std::vector<std::string> what = objects_named(met);
   if (o.blocked_by_table) what.push_back("the table");
-  if (itself) what.push_back("the object itself (its fingers at the pre-shape)");
+  if (itself && squeezed) {
+    std::ostringstream widest;
+    widest << std::fixed << std::setprecision(3) << *squeezed;
+    what.push_back("the object itself (its fingers at the pre-shape, which the hand's widest opening, " + widest.str() +
+                   " m, leaves less than hand.preshape_clearance_m beyond its contacts)");
+  } else if (itself) {
+    what.push_back("the object itself (its fingers at the pre-shape)");
+  }
   if (what.empty()) what.push_back("points above the table in no object");
   if (hidden == 0) {
     m << "the hand of each of its " << tried << " grasps meets " << list_of(what);
@@ -148,6 +157,8 @@ void hand_and_arm_targets(SceneResult& out, const Settings& s, const std::vector
     std::size_t hidden = 0;
     std::size_t tried = 0;
     bool itself = false;  // the fingers at the pre-shape met the object's own points
+    bool roomy = false;   // some hand tested opened hand.preshape_clearance_m beyond its contacts
+    std::optional<double> widest;  // the opening of the squeezed ones
     for (const Grasp& g : o.grasps) {
       if (kept.size() >= top_k) break;
       ++tried;
@@ -183,6 +194,10 @@ void hand_and_arm_targets(SceneResult& out, const Settings& s, const std::vector
       bool dead[2] = {false, false};
       for (const Option& option : options_at(g, o.axis.axis, 0)) {
         const HandPose& h = *option.grasp.hand;
+        if (h.opening_m + 1e-9 < h.closing_opening_m + 2 * s.hand.preshape_clearance_m)
+          widest = std::max(widest.value_or(0.0), h.opening_m);
+        else
+          roomy = true;
         const Collision c =
             on_line_tips_collision(scene, h.T_camera_palm, approach_of(h), s.hand, option.grasp.contacts, o.id);
         if (c) note(c), dead[option.grasp.contacts[0] == g.contacts[0] ? 0 : 1] = true;
@@ -209,7 +224,7 @@ void hand_and_arm_targets(SceneResult& out, const Settings& s, const std::vector
       waits.insert(behind.begin(), behind.end());
       o.blocked_by.assign(waits.begin(), waits.end());
       o.status = ObjectStatus::blocked;
-      o.message = blocked_message(o, tried, itself, in_way, behind, hidden);
+      o.message = blocked_message(o, tried, itself, in_way, behind, hidden, roomy ? std::nullopt : widest);
     }
     o.grasps = std::move(kept);
   });

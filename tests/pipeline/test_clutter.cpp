@@ -210,3 +210,21 @@ TEST_CASE("occlusion: no grasp whose contact line runs on behind a neighbour, an
   CHECK(succeeded[1] > succeeded[0]);
   CHECK(double(succeeded[1]) / given[1] > double(succeeded[0]) / given[0]);
 }
+
+TEST_CASE("blocked: a wide box the hand can only just open around says so", "[clutter]") {
+  // osd_learn33's object 1 is 17.5 cm across where it is grasped: the Allegro's widest pre-shape, 0.202 m,
+  // starts its fingers 1.5 mm beyond the touch, inside grasp.clearance_self_margin_m. Its message names the
+  // squeeze; without the margin it has a grasp.
+  const test::Run r = test::run_file(test::sample("osd_learn33.pcd"));
+  REQUIRE(r.result.objects.size() == 8);
+  const ObjectResult& box = r.result.objects[1];
+  INFO(box.message);
+  CHECK(box.status == ObjectStatus::blocked);
+  CHECK(box.message.find("the object itself") != std::string::npos);
+  CHECK(box.message.find("widest opening, 0.202 m") != std::string::npos);
+  // The bowl (object 0) is blocked too, but some of its hands open fully: no squeeze in its message.
+  CHECK(r.result.objects[0].status == ObjectStatus::blocked);
+  CHECK(r.result.objects[0].message.find("widest opening") == std::string::npos);
+  const test::Run plain = test::run_file(test::sample("osd_learn33.pcd"), {"grasp.clearance_self_margin_m=0"});
+  CHECK(plain.result.objects[1].status == ObjectStatus::ok);
+}
