@@ -57,7 +57,7 @@ std::vector<std::string> objects_named(const std::set<int>& ids) {
 }
 
 // Why no grasp was kept: what the hands met, and which neighbours the contact lines ran on behind.
-// `squeezed`: set when every hand tested was wider than the hand opens (its pre-shape squeezed to `opening_m`).
+// `squeezed`: the hand's widest opening, when every hand tested needed a wider pre-shape (squeezed to it).
 std::string blocked_message(const ObjectResult& o, std::size_t tried, bool itself, const std::set<int>& met,
                             const std::set<int>& behind, std::size_t hidden, std::optional<double> squeezed) {
   std::ostringstream m;

@@ -110,7 +110,8 @@ int SceneObstacles::scan(const Vector3f& lo, const Vector3f& hi, float grown, fl
   const std::int64_t y0 = cell_index(lo.y(), inv_cell_), y1 = cell_index(hi.y(), inv_cell_);
   const std::int64_t z0 = cell_index(lo.z(), inv_cell_), z1 = cell_index(hi.z(), inv_cell_);
   if ((x1 - x0 + 1) * (y1 - y0 + 1) * (z1 - z0 + 1) > std::int64_t(cells_.size())) {
-    // Larger than the scene: every cell (in the grid's order), the first that holds another's point decides.
+    // Larger than the scene: every cell (in the grid's order), the first that holds another's point (or, with
+    // with_self, self's) decides.
     for (const auto& [key, range] : cells_) {
       if (const int found = scan_cell(range); found != INT_MAX) return found;
       if (self_hit) return self;
@@ -135,7 +136,7 @@ int SceneObstacles::scan(const Vector3f& lo, const Vector3f& hi, float grown, fl
         }
       }
   }
-  return self_hit ? self : Collision::kNone;
+  return Collision::kNone;  // a cell with self's point has returned already
 }
 
 int SceneObstacles::capsule(const Capsule& c, double margin_m, int self, bool with_self, double self_margin_m) const {
