@@ -223,6 +223,7 @@ def main() -> int:
             cloud = geograsp.Cloud(points=np.ascontiguousarray(cloud.points[::n, ::n]),
                                    labels=np.ascontiguousarray(cloud.labels[::n, ::n]), frame=cloud.frame,
                                    viewpoint=cloud.viewpoint, path=cloud.path, format=cloud.format)
+        value_of = truth_field(path, a.group_by) if a.group_by else {}  # --group-by: label -> value
         for m in methods:
             try:
                 t0 = time.perf_counter()
@@ -236,7 +237,6 @@ def main() -> int:
             c = score_scene(cloud.labels, result.labels, a.min_iou, a.object_min_label, object_points,
                             matched_labels)
             if a.group_by:
-                value_of = truth_field(path, a.group_by)
                 for label, ok in matched_labels.items():
                     g = groups[m].setdefault(value_of.get(label, "(none)"), [0, 0])
                     g[0] += 1

@@ -43,7 +43,7 @@ Hit leave(const std::vector<P2>& hull, const P2& d, float window, float patch) {
     const P2 en = P2(e.y(), -e.x()).normalized();
     P2 sum = en * std::max(1e-6f, std::min(window, e.norm()));
     hit.least_cos = en.dot(d);
-    // Both ways along the perimeter; `gone`: how far the edge j starts from the hit.
+    // Both ways along the perimeter; window - left (right) is how far edge j starts from the hit.
     float left = window - (1 - s) * e.norm(), right = window - s * e.norm();
     for (std::size_t j = (i + 1) % n, step = 0; left > 0 && step < n; j = (j + 1) % n, ++step) {
       const P2 f = hull[(j + 1) % n] - hull[j], fn = P2(f.y(), -f.x()).normalized();

@@ -159,6 +159,18 @@ void hand_and_arm_targets(SceneResult& out, const Settings& s, const std::vector
     bool itself = false;  // the fingers at the pre-shape met the object's own points
     bool roomy = false;   // some hand tested opened hand.preshape_clearance_m beyond its contacts
     std::optional<double> widest;  // the opening of the squeezed ones
+    auto approach_of = [&](const HandPose& h) {  // how hand h comes in and closes (clearance.hpp)
+      return Approach{s.hand.pregrasp_distance_m, s.grasp.clearance_step_m,   h.opening_m,
+                      h.closing_opening_m,        s.grasp.clearance_margin_m, s.grasp.clearance_self_margin_m};
+    };
+    auto note = [&](const Collision& c) {  // what a hand met: the table, the object itself, or a neighbour
+      if (c.with == Collision::kTable)
+        o.blocked_by_table = true;
+      else if (c.with == o.id)
+        itself = true;
+      else if (c.with >= 0)
+        in_way.insert(c.with);
+    };
     for (const Grasp& g : o.grasps) {
       if (kept.size() >= top_k) break;
       ++tried;
@@ -177,35 +189,26 @@ void hand_and_arm_targets(SceneResult& out, const Settings& s, const std::vector
         continue;
       }
       // The first side whose hand clears the scene and that the arm reaches; else the first that clears.
-      auto approach_of = [&](const HandPose& h) {
-        return Approach{s.hand.pregrasp_distance_m, s.grasp.clearance_step_m,   h.opening_m,
-                        h.closing_opening_m,        s.grasp.clearance_margin_m, s.grasp.clearance_self_margin_m};
-      };
-      auto note = [&](const Collision& c) {
-        if (c.with == Collision::kTable)
-          o.blocked_by_table = true;
-        else if (c.with == o.id)
-          itself = true;
-        else if (c.with >= 0)
-          in_way.insert(c.with);
-      };
       // A side (the thumb on contact 0 or 1) whose tips on the contact line meet something fails at every
       // roll: it is tested once, and its rolls are skipped.
+      auto side = [&](const Option& x) { return x.grasp.contacts[0] == g.contacts[0] ? 0 : 1; };  // the thumb's
       bool dead[2] = {false, false};
-      for (const Option& option : options_at(g, o.axis.axis, 0)) {
+      std::vector<Option> unrolled = options_at(g, o.axis.axis, 0);
+      for (const Option& option : unrolled) {
         const HandPose& h = *option.grasp.hand;
-        if (h.opening_m + 1e-9 < h.closing_opening_m + 2 * s.hand.preshape_clearance_m)
+        if (h.opening_m + 1e-9 < wanted_preshape_opening_m(h.closing_opening_m, s.hand))
           widest = std::max(widest.value_or(0.0), h.opening_m);
         else
           roomy = true;
         const Collision c =
             on_line_tips_collision(scene, h.T_camera_palm, approach_of(h), s.hand, option.grasp.contacts, o.id);
-        if (c) note(c), dead[option.grasp.contacts[0] == g.contacts[0] ? 0 : 1] = true;
+        if (c) note(c), dead[side(option)] = true;
       }
       std::optional<Option> chosen;
+      std::vector<Option> rolled;
       for (int r = 0; r < rolls && !(chosen && chosen->reachable) && !(dead[0] && dead[1]); ++r)
-        for (Option& option : options_at(g, o.axis.axis, r)) {
-          if (dead[option.grasp.contacts[0] == g.contacts[0] ? 0 : 1]) continue;
+        for (Option& option : r == 0 ? unrolled : (rolled = options_at(g, o.axis.axis, r))) {
+          if (dead[side(option)]) continue;
           const HandPose& h = *option.grasp.hand;
           const Collision c = first_collision(scene, h.T_camera_palm, approach_of(h), s.hand, o.id);
           if (c) {

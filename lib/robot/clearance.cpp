@@ -35,6 +35,13 @@ Capsule transformed(const Isometry3d& T, const Capsule& c) {
   return {T * c.a, T * c.b, c.radius_m};
 }
 
+// A finger's capsule (a link, or its tip as a sphere) at the pre-shape: below the table, another's point within
+// the margin, or a point of the grasped object within its own margin (the fingers start outside it).
+int finger_hit(const SceneObstacles& scene, const Capsule& c, const Approach& a, int self) {
+  const int with = scene.below_table(c);
+  return with != Collision::kNone ? with : scene.capsule(c, a.margin_m, self, true, a.self_margin_m);
+}
+
 }  // namespace
 
 SceneObstacles::SceneObstacles(const std::vector<Vec3>& points, const std::vector<int>& owners,
@@ -252,15 +259,12 @@ std::size_t add_support_columns(std::vector<Vec3>& points, std::vector<int>& own
 Collision first_collision(const SceneObstacles& scene, const Isometry3d& T_camera_palm, const Approach& a,
                           const HandSettings& hand, int self) {
   const HandSolid at_grasp = hand_solid(T_camera_palm, a.preshape_opening_m, hand);
-  // The fingers at the pre-shape, moved by `move`: below the table, another's point within the margin, or a
-  // point of the grasped object inside them (they start outside it).
+  // The fingers at the pre-shape, moved by `move`, each capsule as finger_hit tests it.
   auto fingers_hit = [&](const Isometry3d& move, const char* part) -> Collision {
     for (const FingerSolid& f : at_grasp.fingers) {
       for (std::size_t k = 0; k <= f.links.size(); ++k) {
         const Capsule c = transformed(move, k < f.links.size() ? f.links[k] : Capsule{f.tip, f.tip, at_grasp.tip_radius_m});
-        int with = scene.below_table(c);
-        if (with == Collision::kNone) with = scene.capsule(c, a.margin_m, self, true, a.self_margin_m);
-        if (with != Collision::kNone) return {with, part};
+        if (const int with = finger_hit(scene, c, a, self); with != Collision::kNone) return {with, part};
       }
     }
     return {};
@@ -304,9 +308,7 @@ Collision on_line_tips_collision(const SceneObstacles& scene, const Isometry3d& 
   for (const FingerSolid& f : at_grasp.fingers) {
     const Vector3d q = f.tip - p;
     if ((q - q.dot(u) * u).norm() > 1e-5) continue;  // off the line: it turns with the hand
-    const Capsule c{f.tip, f.tip, at_grasp.tip_radius_m};
-    int with = scene.below_table(c);
-    if (with == Collision::kNone) with = scene.capsule(c, a.margin_m, self, true, a.self_margin_m);
+    const int with = finger_hit(scene, {f.tip, f.tip, at_grasp.tip_radius_m}, a, self);
     if (with != Collision::kNone) return {with, "finger"};
   }
   return {};

@@ -124,9 +124,13 @@ double min_object_height_m(const HandSettings& hand) {
   return 2 * (hand.kind == "allegro" ? hand.tip_radius_m : hand.link_radius_m);
 }
 
+double wanted_preshape_opening_m(double closing_opening_m, const HandSettings& hand) {
+  return closing_opening_m + 2 * hand.preshape_clearance_m;
+}
+
 double preshape_opening_m(double closing_opening_m, const HandSettings& hand, double max_amplitude_m) {
   const double widest = hand.kind == "allegro" ? kAllegroMaxOpening : max_amplitude_m;
-  return std::max(closing_opening_m, std::min(closing_opening_m + 2 * hand.preshape_clearance_m, widest));
+  return std::max(closing_opening_m, std::min(wanted_preshape_opening_m(closing_opening_m, hand), widest));
 }
 
 HandSolid hand_solid(const Isometry3d& T_camera_palm, double opening_m, const HandSettings& s) {

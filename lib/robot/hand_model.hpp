@@ -89,8 +89,9 @@ std::array<Eigen::Vector3d, 4> allegro_tips(double opening_m);
 double min_object_height_m(const HandSettings& hand);
 
 /// Tip-centre opening at the pre-shape: the closing opening plus
-/// hand.preshape_clearance_m on each side, at most the hand's widest
-/// (Allegro: the calibration's 0.202 m; parallel: grasp max amplitude).
+/// hand.preshape_clearance_m on each side (wanted_preshape_opening_m), at most
+/// the hand's widest (Allegro: the calibration's 0.202 m; parallel: grasp max amplitude).
 double preshape_opening_m(double closing_opening_m, const HandSettings& hand, double max_amplitude_m);
+double wanted_preshape_opening_m(double closing_opening_m, const HandSettings& hand);
 
 }  // namespace geograsp
