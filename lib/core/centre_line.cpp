@@ -43,20 +43,18 @@ Hit leave(const std::vector<P2>& hull, const P2& d, float window, float patch) {
     const P2 en = P2(e.y(), -e.x()).normalized();
     P2 sum = en * std::max(1e-6f, std::min(window, e.norm()));
     hit.least_cos = en.dot(d);
-    // Both ways along the perimeter; window - left (right) is how far edge j starts from the hit.
-    float left = window - (1 - s) * e.norm(), right = window - s * e.norm();
-    for (std::size_t j = (i + 1) % n, step = 0; left > 0 && step < n; j = (j + 1) % n, ++step) {
-      const P2 f = hull[(j + 1) % n] - hull[j], fn = P2(f.y(), -f.x()).normalized();
-      sum += fn * std::min(left, f.norm());
-      if (window - left < patch) hit.least_cos = std::min(hit.least_cos, fn.dot(d));
-      left -= f.norm();
-    }
-    for (std::size_t j = (i + n - 1) % n, step = 0; right > 0 && step < n; j = (j + n - 1) % n, ++step) {
-      const P2 f = hull[(j + 1) % n] - hull[j], fn = P2(f.y(), -f.x()).normalized();
-      sum += fn * std::min(right, f.norm());
-      if (window - right < patch) hit.least_cos = std::min(hit.least_cos, fn.dot(d));
-      right -= f.norm();
-    }
+    // Both ways along the perimeter from the hit edge, `budget` of the window left: edge j starts
+    // window - budget from the hit.
+    const auto walk = [&](std::size_t j, std::size_t advance, float budget) {
+      for (std::size_t step = 0; budget > 0 && step < n; j = (j + advance) % n, ++step) {
+        const P2 f = hull[(j + 1) % n] - hull[j], fn = P2(f.y(), -f.x()).normalized();
+        sum += fn * std::min(budget, f.norm());
+        if (window - budget < patch) hit.least_cos = std::min(hit.least_cos, fn.dot(d));
+        budget -= f.norm();
+      }
+    };
+    walk((i + 1) % n, 1, window - (1 - s) * e.norm());    // ahead of the hit edge
+    walk((i + n - 1) % n, n - 1, window - s * e.norm());  // behind it
     hit.normal = sum.normalized();
   }
   return hit;
