@@ -354,7 +354,8 @@ void refuse_zup_cloud(const std::vector<Vec3>& pts, const std::vector<std::uint3
 
 // Stage 3 above the table: Euclidean clusters (or an outside method's); ours, with the completed
 // method, joined by their shadows; with cluster.method = convex, split where they fold inwards, where
-// their outline steps (a flush stack) and where their level tops differ (flat things).
+// their outline steps (a flush stack), where their level tops differ (flat things) and where a flat
+// thing lies under or beside a taller one.
 std::vector<std::vector<std::uint32_t>> objects_above(const std::vector<Vec3>& pts,
                                                       const std::vector<std::uint32_t>& above, const PointsView& cloud,
                                                       const Plane& table, const Settings& s,
@@ -377,6 +378,8 @@ std::vector<std::vector<std::uint32_t>> objects_above(const std::vector<Vec3>& p
     clusters = split_at_steps(pts, std::move(clusters), table, above, s.cluster);
   if (s.cluster.flat_max_m > 0 && width > 0)  // ours: flat things side by side
     clusters = split_flat_levels(pts, cloud.width, cloud.height, std::move(clusters), table, s.cluster);
+  if (s.cluster.low_flat_max_m > 0 && width > 0)  // ours: a flat thing under or beside a taller one
+    clusters = split_low_flats(pts, cloud.width, cloud.height, std::move(clusters), table, s.cluster);
   return clusters;
 }
 

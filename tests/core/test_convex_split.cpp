@@ -465,6 +465,38 @@ TEST_CASE("flat cut: the shipped pile's card boxes come apart from the notebook 
   CHECK(matched == matched_whole + 2);
 }
 
+TEST_CASE("low flat cut: the shipped pile's lid comes apart from the Mini drill it lies against",
+          "[clusters][samples]") {
+  // piles_000: a lid (8 mm tall, label 2) touches the Mini drill's part, which reaches higher: one cluster
+  // the convex split keeps whole, not flat. The lid's level top, low above the table, is cut off with
+  // its rim; without the cut the lid is matched only as the larger part of a merged object.
+  const std::string file = test::source_path("data/samples/piles/piles_000.pcd");
+  const nlohmann::json truth =
+      nlohmann::json::parse(test::read_bytes(test::source_path("data/samples/piles/piles_000.truth.json")));
+  REQUIRE(truth.at("objects").at(0).at("label") == 2);
+  REQUIRE(truth.at("objects").at(0).at("name") == "lid");
+  const test::Run cut = test::run_file(file, {});
+  const test::Run whole = test::run_file(file, {"cluster.low_flat_max_m=0"});
+  const auto best = test::best_iou_per_label(cut.loaded.cloud.labels, cut.result.objects, 2);
+  const auto best_whole = test::best_iou_per_label(whole.loaded.cloud.labels, whole.result.objects, 2);
+  CHECK(best.at(2) > 0.8);
+  CHECK(best_whole.at(2) < 0.7);
+  CHECK(best.at(2) > best_whole.at(2) + 0.1);
+  CHECK(cut.result.objects.size() == whole.result.objects.size() + 1);
+  // Every other object as it was: the cut takes nothing from them.
+  for (const auto& [label, iou] : best_whole) {
+    INFO("object " << label);
+    if (label != 2) CHECK(best.at(label) >= iou - 1e-9);
+  }
+  // A shipped bowl (osd_learn33) and the shipped stacks keep their objects: their low bands are walls,
+  // not level tops.
+  for (const char* other : {"data/samples/real/osd_learn33.pcd", "data/samples/stacks/stacks_006.pcd"}) {
+    INFO(other);
+    CHECK(test::run_file(test::source_path(other), {}).result.objects.size() ==
+          test::run_file(test::source_path(other), {"cluster.low_flat_max_m=0"}).result.objects.size());
+  }
+}
+
 TEST_CASE("convex split: the shipped piles (data/samples/piles) come apart, their flat things found", "[clusters][samples]") {
   // Two piles of 15 and 12 objects, most touching a neighbour, seven of them flat things 8-15 mm tall
   // (one lid, 8 mm tall, is lost: most of its points lie within the table's 6 mm threshold).

@@ -77,6 +77,8 @@ struct ClusterSettings {
   double step_flatness_m = 0.005;  ///< convex: ... and varying by at most this
   double flat_max_m = 0.02;   ///< convex: a cluster this low (all but 2%) is cut where its level tops differ (0: off)
   double flat_step_m = 0.002;  ///< convex: ... by this much or more
+  double low_flat_max_m =
+      0.016;  ///< convex: a flat thing whose level top is this low is cut from a taller one (0: off)
 };
 
 /// Stages 4-9: one object.
@@ -345,6 +347,15 @@ void for_each_param(S& s, F&& f) {
   f("cluster.flat_step_m", s.cluster.flat_step_m,
     ParamSpec{"m", "convex: see cluster.flat_max_m; level tops this far apart in height are different things.",
               0.0005, 1});
+  f("cluster.low_flat_max_m", s.cluster.low_flat_max_m,
+    ParamSpec{"m",
+              "convex, organized clouds: a flat thing under or beside a taller one (a coaster under a cup, a card "
+              "against a can; issue 36). In a cluster with more than 2% of its points above cluster.flat_max_m and "
+              "above this and cluster.flat_step_m, the largest "
+              "level top this low or lower (3 x 3 median heights), cluster.flat_step_m or more above the table, "
+              "of 2 x cluster.min_points pixels or more, is cut off with the pixels reached from it no higher "
+              "than it and cluster.flat_step_m, each piece at least cluster.min_points. 0 turns the cut off.",
+              0, 1});
   f("cluster.lccp_voxel_m", s.cluster.lccp_voxel_m,
     ParamSpec{"m", "lccp: voxel size of PCL's supervoxels (the octree's leaf).", 0.001, 1});
   f("cluster.lccp_seed_m", s.cluster.lccp_seed_m,
