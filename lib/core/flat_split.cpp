@@ -10,7 +10,7 @@
 namespace geograsp {
 namespace {
 
-// A flat cluster's things: each point's (by its place in the cluster) and each thing's level.
+// The things a cluster is cut into: each point's (by its place in the cluster) and each thing's level.
 struct Things {
   std::vector<double> levels;
   std::vector<std::uint32_t> owner;
@@ -30,11 +30,11 @@ float median_of(std::vector<float>& v) {
   return 0.5f * (*std::max_element(v.begin(), v.begin() + std::ptrdiff_t(m)) + v[m]);
 }
 
-// A cluster's pixels in its bounding box on the image grid.
+// Pixels of a cluster (or of a part of one) in their bounding box on the image grid.
 struct ClusterGrid {
   std::uint32_t u0, v0;
   int w = 0, h = 0;
-  std::vector<int> slot;  // the cluster's point at each pixel of the box (its place in the cluster), or -1
+  std::vector<int> slot;  // the point at each pixel of the box (its place in `cluster`), or -1
   std::vector<int> x, y;  // each point's pixel in the box
   ClusterGrid(const std::vector<std::uint32_t>& cluster, std::uint32_t width, std::uint32_t height)
       : u0(width), v0(height), x(cluster.size()), y(cluster.size()) {
