@@ -187,10 +187,8 @@ Things things_of(const std::vector<Vec3>& pts, std::uint32_t width, std::uint32_
 Things low_flat_of(const std::vector<Vec3>& pts, std::uint32_t width, std::uint32_t height,
                    const std::vector<std::uint32_t>& cluster, const Plane& table, const ClusterSettings& s) {
   const std::size_t n_all = cluster.size();
-  const std::size_t min_top = std::size_t(2 * std::max<std::int64_t>(1, s.min_points));
-  if (!(s.low_flat_max_m > 0) || width == 0 || std::size_t(width) * height != pts.size() ||
-      std::int64_t(n_all) < 2 * std::max<std::int64_t>(1, s.min_points))
-    return {};
+  const std::size_t min_top = std::size_t(2 * std::max<std::int64_t>(1, s.min_points));  // also the least cluster
+  if (!(s.low_flat_max_m > 0) || width == 0 || std::size_t(width) * height != pts.size() || n_all < min_top) return {};
   // The cluster's heights; and the box of the pixels a thing may hold (no higher than low_flat_max_m and
   // a step), kLowFlatMedianRadius_px + 1 wider on each side: every pixel a thing, its smoothing and its
   // growth look at lies in it.
