@@ -270,11 +270,14 @@ class SceneObject:
     """One segmented object: its input-point indices and points, its centroid,
     main axis and oriented box (center, axes as rows, size_m), its status and
     message, and its grasps (best first); height_m above the table, the objects it
-    rests_on, and (status "blocked") the objects blocked_by: in its hand's way."""
+    rests_on, and (status "blocked") the objects blocked_by: in its hand's way. With
+    grasp.method "completed" (the default): hidden_points, the mirrored back the method
+    assumed the camera cannot see (float32, M x 3, camera frame; 0 x 3 when the
+    mirror was not kept), and completion (mirrored, offset_m, violations)."""
     __slots__ = ("id", "indices", "centroid", "axis", "obb", "status", "message", "grasps", "height_m", "rests_on",
-                 "blocked_by", "_cloud")
+                 "blocked_by", "hidden_points", "completion", "_cloud")
 
-    def __init__(self, d: dict, indices: np.ndarray, cloud: np.ndarray) -> None:
+    def __init__(self, d: dict, indices: np.ndarray, cloud: np.ndarray, hidden: np.ndarray) -> None:
         self.id: int = d["id"]
         self.indices: np.ndarray = indices
         self.centroid = _array(d["centroid"])
@@ -286,6 +289,8 @@ class SceneObject:
         self.height_m: float = d["height_m"]
         self.rests_on: List[int] = d["rests_on"]
         self.blocked_by: List[int] = d["blocked_by"]
+        self.hidden_points: np.ndarray = hidden
+        self.completion: Optional[Dict[str, Any]] = d.get("completion")
         self._cloud = cloud
 
     @property
@@ -330,12 +335,13 @@ class Result:
     JSON document and ``to_json()`` its text. The document is read into Python
     objects on first use."""
 
-    def __init__(self, text: str, labels: np.ndarray, indices: List[np.ndarray], points: np.ndarray,
-                 shape) -> None:
+    def __init__(self, text: str, labels: np.ndarray, indices: List[np.ndarray], hidden: List[np.ndarray],
+                 points: np.ndarray, shape) -> None:
         self._text = text
         self._doc: Optional[dict] = None
         self._objects: Optional[List[SceneObject]] = None
         self._indices = indices
+        self._hidden = hidden
         self._points = points
         labels.setflags(write=False)
         self.labels: np.ndarray = labels.reshape(shape)
@@ -348,10 +354,10 @@ class Result:
     @property
     def objects(self) -> List[SceneObject]:
         if self._objects is None:
-            for idx in self._indices:
-                idx.setflags(write=False)
-            self._objects = [SceneObject(o, idx, self._points)
-                             for o, idx in zip(self._document()["objects"], self._indices)]
+            for a in self._indices + self._hidden:
+                a.setflags(write=False)
+            self._objects = [SceneObject(o, idx, self._points, back)
+                             for o, idx, back in zip(self._document()["objects"], self._indices, self._hidden)]
         return self._objects
 
     @property
@@ -462,5 +468,5 @@ def compute_grasps(points, colors=None, settings=None, *, organized=None,
         if rows != flat.shape[0]:
             raise InputError(f"{name}: colors must have one row per point")
     height, width = grid if grid is not None else (1, 0)
-    text, labels, indices = _geograsp.compute(flat, width, height, viewpoint, s._native, name, fmt, fields)
-    return Result(text, labels, indices, flat, grid if grid is not None else (flat.shape[0],))
+    text, labels, indices, hidden = _geograsp.compute(flat, width, height, viewpoint, s._native, name, fmt, fields)
+    return Result(text, labels, indices, hidden, flat, grid if grid is not None else (flat.shape[0],))

@@ -76,6 +76,8 @@ class SceneObject:
     height_m: float
     rests_on: List[int]
     blocked_by: List[int]
+    hidden_points: npt.NDArray[np.float32]  # (M, 3), camera frame; (0, 3) when not completed
+    completion: Optional[Dict[str, Any]]     # mirrored, offset_m, violations (grasp.method = completed)
 
 class Result:
     objects: List[SceneObject]

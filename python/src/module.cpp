@@ -82,7 +82,8 @@ void load_lccp() {
 }
 
 // The whole method on (N, 3) float32 points; returns the CLI's document as
-// JSON text, the per-point labels and each object's input indices.
+// JSON text, the per-point labels, each object's input indices and its mirrored
+// hidden side (M x 3 float32, camera frame; 0 x 3 when it was not completed).
 py::tuple compute(const Points& points, std::uint32_t width, std::uint32_t height,
                   const py::object& viewpoint, const geograsp::Settings& shared, const std::string& name,
                   const std::string& format, const std::vector<std::string>& fields) {
@@ -126,13 +127,20 @@ py::tuple compute(const Points& points, std::uint32_t width, std::uint32_t heigh
       throw geograsp::InputError(name, "no finite point (every point has a NaN or an infinite coordinate)");
     text = geograsp::json_text(geograsp::scene_json(in, result, settings));
   }
-  py::list indices;
-  for (const geograsp::ObjectResult& o : result.objects)
+  py::list indices, hidden;
+  for (const geograsp::ObjectResult& o : result.objects) {
     indices.append(py::array_t<std::uint32_t>(py::ssize_t(o.indices.size()), o.indices.data()));
+    py::array_t<float> back({py::ssize_t(o.hidden_points.size()), py::ssize_t(3)});
+    auto out = back.mutable_unchecked<2>();
+    for (std::size_t i = 0; i < o.hidden_points.size(); ++i)
+      for (int c = 0; c < 3; ++c) out(py::ssize_t(i), c) = o.hidden_points[i][c];
+    hidden.append(std::move(back));
+  }
   // The labels move into the array (no copy): a capsule owns the vector.
   auto* labels = new std::vector<std::uint32_t>(std::move(result.labels));
   py::capsule owner(labels, [](void* p) { delete static_cast<std::vector<std::uint32_t>*>(p); });
-  return py::make_tuple(text, py::array_t<std::uint32_t>(py::ssize_t(labels->size()), labels->data(), owner), indices);
+  return py::make_tuple(text, py::array_t<std::uint32_t>(py::ssize_t(labels->size()), labels->data(), owner), indices,
+                        hidden);
 }
 
 }  // namespace

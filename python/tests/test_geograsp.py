@@ -93,6 +93,27 @@ def test_objects_and_grasps_are_the_documents_numbers(osd33_result):
     assert set(np.unique(osd33_result.labels)) == {0, 1} | {2 + o.id for o in osd33_result.objects}
 
 
+def test_each_object_gives_the_hidden_side_the_method_assumed(osd33, osd33_result):
+    doc = osd33_result.to_dict()
+    mirrored = 0
+    for o, d in zip(osd33_result.objects, doc["objects"]):
+        assert o.hidden_points.dtype == np.float32 and o.hidden_points.ndim == 2 and o.hidden_points.shape[1] == 3
+        assert o.completion == d.get("completion")
+        if o.completion is None or not o.completion["mirrored"]:
+            assert o.hidden_points.shape[0] == 0
+            continue
+        mirrored += 1
+        assert o.hidden_points.shape[0] == d["points_filtered"]  # one mirror image per point kept
+        # the mirror lies behind what the camera saw: farther from it, on average
+        seen = np.linalg.norm(o.points, axis=1).mean()
+        assert np.linalg.norm(o.hidden_points, axis=1).mean() > seen
+        with pytest.raises(ValueError):
+            o.hidden_points[0, 0] = 0.0  # read-only, like indices
+    assert mirrored >= 4
+    paper = geograsp.compute_grasps(osd33, settings={"grasp.method": "paper"})
+    assert all(o.hidden_points.shape == (0, 3) and o.completion is None for o in paper.objects)
+
+
 def test_flat_float64_and_strided_input_give_the_same_grasps(osd33, osd33_result):
     grid = osd33.points  # (480, 640, 3) float32
     expected = objects_of(osd33_result)
