@@ -9,7 +9,9 @@ the object: the scene is rendered again without it (geograsp-synth rerender) and
 3 failures in a row, or when no object is left to try, the trial stops.
 
 Prints one line per scene and the totals: clearance rate (objects removed / objects) and attempt
-success (successes / attempts); --json writes them.
+success (successes / attempts), then the failed attempts by object name; --json writes them, with
+each scene's attempts (step, object, name, success, the truth criteria that failed, what the hand
+met) and why its trial stopped.
 
 Usage: clearing_trials.py CLUTTER_DIR [--build build] [--meshes data/samples/meshes]
                           [--json out.json] [--set key=value ...]
@@ -45,6 +47,7 @@ def main():
     work = tempfile.mkdtemp(prefix="geograsp-trials-")
     totals = {"objects": 0, "removed": 0, "attempts": 0, "successes": 0}
     rows = []
+    failed_by_name = {}
     try:
         for name in scenes:
             cloud = os.path.join(a.clutter_dir, name + ".pcd")
@@ -53,6 +56,8 @@ def main():
             removed = attempts = successes = failures = 0
             tried = set()  # objects that failed in this state of the scene
             step = 0
+            log = []  # one record per attempt
+            stopped = "cleared"
             while failures < a.max_failures and removed < objects:
                 out = os.path.join(work, "result.json")
                 cmd = [cli, "grasp", cloud, "--truth", "auto", "-o", out, "-q"]
@@ -63,14 +68,29 @@ def main():
                     sys.exit("clearing_trials: %s: geograsp-cli failed: %s" % (cloud, run.stderr.strip()))
                 with open(out) as f:
                     doc = json.load(f)
-                verdict = {p["object"]: p for p in doc["truth"]["per_object"]}
+                truth_block = doc.get("truth") or {}
+                if "per_object" not in truth_block:
+                    sys.exit("clearing_trials: %s: no truth verdict: %s" %
+                             (cloud, truth_block.get("error", "the document has no truth block")))
+                verdict = {p["object"]: p for p in truth_block["per_object"]}
                 order = [k for k in doc["pick_order"] if doc["objects"][k]["grasps"] and k not in tried]
                 if not order:
+                    left = {}
+                    for o in doc["objects"]:
+                        why = "failed in this state" if o["id"] in tried else o["status"]
+                        left[why] = left.get(why, 0) + 1
+                    stopped = ("no object left to try (%s)" % ", ".join("%s %d" % kv for kv in sorted(left.items()))
+                               if left else "no object found")
                     break
                 k = order[0]
                 attempts += 1
                 p = verdict.get(k, {})
                 grasp = p.get("grasp") or {}
+                criteria = grasp.get("criteria") or {}
+                record = {"step": step, "object": k, "name": p.get("name"), "success": bool(grasp.get("success")),
+                          "failed": sorted(c for c, ok in criteria.items() if not ok),
+                          "collision": grasp.get("collision")}
+                log.append(record)
                 if grasp.get("success") and p.get("truth_label") is not None:
                     successes += 1
                     removed += 1
@@ -88,8 +108,13 @@ def main():
                 else:
                     failures += 1
                     tried.add(k)
+                    record["success"] = False
+                    who = p.get("name") or "(no true object)"
+                    failed_by_name[who] = failed_by_name.get(who, 0) + 1
+            if failures >= a.max_failures:
+                stopped = "%d failures in a row" % a.max_failures
             rows.append({"scene": name, "objects": objects, "removed": removed, "attempts": attempts,
-                         "successes": successes})
+                         "successes": successes, "stopped": stopped, "attempt_log": log})
             for key in totals:
                 totals[key] += rows[-1][key]
             print("%-14s %d objects, %d removed, %d of %d attempts succeeded" %
@@ -101,10 +126,14 @@ def main():
     print("total: %d scenes, %d objects, clearance rate %.3f (%d removed), attempt success %.3f (%d of %d)" %
           (len(rows), totals["objects"], clearance, totals["removed"], success, totals["successes"],
            totals["attempts"]))
+    by_name = sorted(failed_by_name.items(), key=lambda kv: (-kv[1], kv[0]))
+    if by_name:
+        print("failed attempts by object: " + ", ".join("%s %d" % kv for kv in by_name))
     if a.json:
         with open(a.json, "w") as f:
             json.dump({"scenes": rows, "totals": dict(totals, clearance_rate=round(clearance, 6),
-                                                      attempt_success=round(success, 6))}, f, indent=1)
+                                                      attempt_success=round(success, 6),
+                                                      failed_attempts_by_name=dict(by_name))}, f, indent=1)
             f.write("\n")
 
 
