@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "kernels/runs.hpp"
 #include "kernels/simd.hpp"
@@ -223,7 +224,80 @@ Completion complete_by_symmetry(const std::vector<Vec3>& pts, const Vec3& c, con
   return out;
 }
 
-Vec3 supported_centre(const std::vector<Vec3>& pts, const Plane& table, double slice_m, const Vec3& fallback) {
+namespace {
+
+constexpr double kOverhangWindow_m = 0.02;  // supported_centre: a slice's own volume, the points this far above it
+constexpr float kProbeDrop_m = 0.02f;       // probes this far below the lowest seen points
+constexpr float kLowestBand_m = 0.01f;      // the seen points this near the lowest are probed
+constexpr float kSeenPast_m = 0.01f;        // the camera sees past a probe: its surface this far beyond
+
+// supported_centre's grid: per slice (height) and column (along t1), the lowest and highest t2.
+struct SliceGrid {
+  const std::vector<float>& lo;
+  const std::vector<float>& hi;
+  int slices, columns;
+  float thickness, u_lo, width;
+
+  // True when no point lies in slices [first, first + window).
+  bool empty_from(int first, int window) const {
+    for (int k = first; k < std::min(slices, first + window); ++k)
+      for (int j = 0; j < columns; ++j)
+        if (lo[std::size_t(k) * std::size_t(columns) + std::size_t(j)] <=
+            hi[std::size_t(k) * std::size_t(columns) + std::size_t(j)])
+          return false;
+    return true;
+  }
+
+  // The height of the centroid of the slices' own volume: each slice the hull of the points of it and of the
+  // window - 1 slices above it.
+  std::optional<double> volume_height(int window) const {
+    using P2 = Eigen::Vector2f;
+    const float inf = std::numeric_limits<float>::infinity();
+    std::vector<P2> extremes;
+    double volume = 0, moment = 0;
+    for (int k = 0; k < slices; ++k) {
+      extremes.clear();
+      for (int j = 0; j < columns; ++j) {
+        float a = inf, b = -inf;
+        for (int q = k; q < std::min(slices, k + window); ++q) {
+          const std::size_t cell = std::size_t(q) * std::size_t(columns) + std::size_t(j);
+          a = std::min(a, lo[cell]), b = std::max(b, hi[cell]);
+        }
+        if (!(a <= b)) continue;
+        const float u = u_lo + (float(j) + 0.5f) * width;
+        extremes.emplace_back(u, a);
+        if (b > a) extremes.emplace_back(u, b);
+      }
+      const std::vector<P2> hull = convex_hull_of_sorted(extremes);
+      if (hull.size() < 3) continue;
+      const double area = polygon_moments(hull).area;
+      volume += area;
+      moment += area * (double(k) + 0.5) * double(thickness);
+    }
+    return volume > 0 ? std::optional<double>(moment / volume) : std::nullopt;
+  }
+};
+
+// True when the camera sees past most points kProbeDrop_m below the lowest seen ones (those within
+// kLowestBand_m of the lowest): nothing stands in front there, and what was seen ends above empty space.
+bool held_over_hidden(const std::vector<Vec3>& pts, std::size_t seen, const Plane& table, const ViewDepth& view) {
+  float lowest = std::numeric_limits<float>::infinity();
+  for (std::size_t i = 0; i < seen; ++i) lowest = std::min(lowest, table.signed_distance(pts[i]));
+  const Vec3 down = -table.normal.normalized();
+  std::size_t probes = 0, past = 0;
+  for (std::size_t i = 0; i < seen; ++i) {
+    if (table.signed_distance(pts[i]) > lowest + kLowestBand_m) continue;
+    const Vec3 probe = pts[i] + kProbeDrop_m * down;
+    ++probes;
+    past += view.nearest_z(probe) > probe.z() + kSeenPast_m;
+  }
+  return probes > 0 && 2 * past >= probes;
+}
+
+}  // namespace
+
+Vec3 supported_centre(const std::vector<Vec3>& pts, const Plane& table, double slice_m, const Vec3& fallback,
+                      const ViewDepth* view, std::size_t seen) {
   using P2 = Eigen::Vector2f;
   const Vec3 n = table.normal.normalized(), t1 = n.unitOrthogonal(), t2 = n.cross(t1);
   float top = 0, u_lo = std::numeric_limits<float>::max(), u_hi = -u_lo;
@@ -271,7 +345,15 @@ Vec3 supported_centre(const std::vector<Vec3>& pts, const Plane& table, double s
   }
   if (!(volume > 0)) return c;
   const Eigen::Vector2d g = weighted / volume;
-  return c + (float(g.x()) - c.dot(t1)) * t1 + (float(g.y()) - c.dot(t2)) * t2;
+  const Vec3 centre = c + (float(g.x()) - c.dot(t1)) * t1 + (float(g.y()) - c.dot(t2)) * t2;
+  if (!view || seen == 0) return centre;
+  const SliceGrid grid{lo, hi, slices, columns, thickness, u_lo, width};
+  const int window = std::max(1, int(std::lround(kOverhangWindow_m / double(thickness))));
+  if (!grid.empty_from(std::clamp(int(0.5f * top / thickness), 0, slices - 1), window) ||
+      !held_over_hidden(pts, std::min(seen, pts.size()), table, *view))
+    return centre;
+  const std::optional<double> height = grid.volume_height(window);
+  return height ? Vec3(centre - (table.signed_distance(centre) - float(*height)) * n) : centre;
 }
 
 }  // namespace geograsp

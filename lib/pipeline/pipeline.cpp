@@ -205,7 +205,10 @@ ObjectResult grasp_object(const std::vector<Vec3>& raw, const Vec3& table_normal
     if (c.mirrored) o.axis = object_axis(pts, table_normal);
     // The object stands on the table: its centre is half way up, across the
     // table its volume's (completion.hpp).
-    o.axis.centroid = supported_centre(pts, *scene.table, s.centre_slice_m, o.axis.centroid);
+    // Ours (grasp.overhang_centre): at the seen volume's height where what is seen is held over what it hides.
+    const ViewDepth* overhang = c.mirrored && s.overhang_centre ? scene.view : nullptr;
+    o.axis.centroid =
+        supported_centre(pts, *scene.table, s.centre_slice_m, o.axis.centroid, overhang, o.filtered_points);
   }
   if (o.axis.degenerate) return finish(ObjectStatus::degenerate, "all points coincide");
   const Plane gamma = cutting_plane(o.axis.centroid, o.axis.axis);

@@ -1,5 +1,6 @@
 // The completed method's centre (completion.hpp, supported_centre): half way
-// up, and across the table the centroid of the volume as a stack of shadows.
+// up, and across the table the centroid of the volume as a stack of shadows;
+// the seen volume's height where what is seen is held over what it hides.
 #include <catch2/catch.hpp>
 
 #include "core/completion.hpp"
@@ -54,6 +55,80 @@ TEST_CASE("supported centre: no height above the table keeps the fallback", "[co
   const Vec3 fallback(0.2f, 0.3f, 0.4f);
   CHECK(supported_centre(flat, kTable, 0.005, fallback) == fallback);
   CHECK(supported_centre({}, kTable, 0.005, fallback) == fallback);
+}
+
+namespace {
+
+// A camera 0.6 m in front of and 0.6 m above the table's origin, looking at it (45 degrees down):
+// world (z up, the table z = 0) to camera (x right, y down, z forward).
+struct Camera45 {
+  Eigen::Matrix3f R;  // camera from world
+  Vec3 t;
+  Camera45() {
+    const Vec3 eye(0, -0.6f, 0.6f), at(0, 0, 0.05f);
+    const Vec3 z = (at - eye).normalized(), x = z.cross(Vec3::UnitZ()).normalized(), y = z.cross(x);
+    R.row(0) = x, R.row(1) = y, R.row(2) = z;
+    t = -(R * eye);
+  }
+  Vec3 camera(const Vec3& w) const { return R * w + t; }
+  Vec3 world(const Vec3& c) const { return R.transpose() * (c - t); }
+  Plane table() const {
+    const Vec3 n = R * Vec3::UnitZ();
+    return Plane{n, -n.dot(t)};
+  }
+};
+
+// A 115 x 37 x 51 mm body held 9 cm above the table (a drill's body over its grip, which it hides):
+// its front (towards the camera, y = -0.0185) and top seen, its back the mirror image of its front.
+void held_body(std::vector<Vec3>& seen, std::vector<Vec3>& back) {
+  const float step = 0.002f;
+  for (float x = -0.0575f; x <= 0.0575f; x += step)
+    for (float z = 0.09f; z <= 0.141f; z += step) seen.emplace_back(x, -0.0185f, z), back.emplace_back(x, 0.0185f, z);
+  for (float x = -0.0575f; x <= 0.0575f; x += step)
+    for (float y = -0.0185f; y <= 0.0185f; y += step) seen.emplace_back(x, y, 0.141f);
+}
+
+}  // namespace
+
+TEST_CASE("supported centre: what is held over a part it hides has its centre in itself, not in the air below",
+          "[completion]") {
+  const Camera45 cam;
+  std::vector<Vec3> seen, back;
+  held_body(seen, back);
+  std::vector<Vec3> scene;  // the table the camera sees, then the body
+  for (float x = -0.3f; x <= 0.3f; x += 0.002f)
+    for (float y = -0.3f; y <= 0.4f; y += 0.002f) scene.push_back(cam.camera(Vec3(x, y, 0)));
+  std::vector<Vec3> object;
+  for (const Vec3& p : seen) object.push_back(cam.camera(p));
+  for (const Vec3& p : back) object.push_back(cam.camera(p));
+  scene.insert(scene.end(), object.begin(), object.end());
+  const Plane table = cam.table();
+  const Vec3 fallback = cam.camera(Vec3(0, 0, 0.1f));
+
+  const ViewDepth view(scene, 0.003f);
+  // Half way up its top (7 cm) is air: below the body the camera sees the table.
+  const Vec3 half = cam.world(supported_centre(object, table, 0.005, fallback));
+  CHECK(half.z() == Approx(0.0705).margin(0.003));
+  const Vec3 held = cam.world(supported_centre(object, table, 0.005, fallback, &view, seen.size()));
+  CHECK(held.z() > 0.09f);  // inside the body: its slices from 2 cm below it up (10.5 cm)
+  CHECK(held.z() == Approx(0.1055).margin(0.004));
+  CHECK(held.x() == Approx(half.x()).margin(1e-4));  // across the table as before
+  CHECK(held.y() == Approx(half.y()).margin(1e-4));
+
+  // A neighbour in front hides the space below the body: the body may stand on the table behind it.
+  std::vector<Vec3> hidden = scene;
+  for (float x = -0.1f; x <= 0.1f; x += 0.002f)
+    for (float z = 0; z <= 0.095f; z += 0.002f) hidden.push_back(cam.camera(Vec3(x, -0.03f, z)));
+  const ViewDepth behind(hidden, 0.003f);
+  const Vec3 kept = cam.world(supported_centre(object, table, 0.005, fallback, &behind, seen.size()));
+  CHECK(kept.z() == Approx(half.z()).margin(1e-4));
+
+  // Something of the object half way up (its grip seen): half way up, whatever the view says.
+  std::vector<Vec3> with_grip = object;
+  for (float z = 0; z <= 0.09f; z += 0.002f) with_grip.insert(with_grip.begin(), cam.camera(Vec3(0.03f, -0.0185f, z)));
+  const std::size_t seen_grip = seen.size() + std::size_t(with_grip.size() - object.size());
+  const Vec3 grip = cam.world(supported_centre(with_grip, table, 0.005, fallback, &view, seen_grip));
+  CHECK(grip.z() == Approx(0.0705).margin(0.003));
 }
 
 TEST_CASE("mirror completion: however well clutter hides a copy farther back, the plane stays within the seen object",

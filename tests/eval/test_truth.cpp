@@ -207,6 +207,28 @@ TEST_CASE("completed: on the Horn standing, the line moves down to the shoulder 
   }
 }
 
+TEST_CASE("completed: the Mini drill standing, its body over the grip it hides, is grasped across the body",
+          "[truth][method]") {
+  // Half way up its top lies under the body, beside the grip the camera cannot see: the line there
+  // misses the drill. grasp.overhang_centre puts the centre at the seen volume's height, in the body.
+  for (const std::string name : {"mini_drill_standing", "mini_drill_standing_yaw90", "mini_drill_standing_yaw225"}) {
+    INFO(name);
+    const std::string cloud = test::source_path("data/samples/objects/" + name + ".pcd");
+    const std::string truth = geograsp::truth_path_for(cloud);
+    const test::Run half_way = test::run_file(cloud, {"grasp.overhang_centre=false"});
+    const test::Run held = test::run_file(cloud);
+    const auto a = geograsp::score_against_truth(truth, half_way.loaded.cloud, half_way.result, half_way.settings);
+    const auto b = geograsp::score_against_truth(truth, held.loaded.cloud, held.result, held.settings);
+    INFO(b["per_object"].dump());
+    CHECK_FALSE(a["objects"][0]["success"].get<bool>());
+    CHECK(b["objects"][0]["success"].get<bool>());
+    // the centre rose into the body: more than 2 cm above half way up
+    const geograsp::Plane& t = held.result.table.plane;
+    CHECK(t.signed_distance(held.result.objects[0].axis.centroid) >
+          t.signed_distance(half_way.result.objects[0].axis.centroid) + 0.02f);
+  }
+}
+
 TEST_CASE("truth: the hand in the true scene meets a neighbour, the table and its own object", "[truth][clearance]") {
   // A 6 x 8 x 20 cm box standing on a table 10 cm below its centre (z up), grasped across x at its centre;
   // the hand as the method places it (the thumb on the side that keeps the palm higher).

@@ -124,6 +124,7 @@ struct GraspSettings {
   double line_offset_weight_rad_per_m = 5.0;  ///< cost per metre of a plane's offset from the centre
   double line_support_radius_m = 0.005;       ///< the line moves along the axis to its contacts' points this near
   double centre_slice_m = 0.005;              ///< slices of the volume whose centroid is the centre
+  bool overhang_centre = true;  ///< ... its height the seen volume's where what is seen is held over what it hides
   bool clearance = true;                  ///< keep the best grasp whose hand clears the observed scene
   double clearance_margin_m = 0.004;      ///< ... the hand grown by this against the scene's points
   double clearance_self_margin_m = 0.002;  ///< ... the palm and pre-shape fingers by this against the object's own
@@ -490,6 +491,13 @@ void for_each_param(S& s, F&& f) {
     ParamSpec{"m", "completed: the object's centre across the table is the centroid of its volume, taken as "
                    "slices this thick, each the convex hull of the shadow of everything above it.",
               0.001, 0.1});
+  f("grasp.overhang_centre", s.grasp.overhang_centre,
+    ParamSpec{"",
+              "completed: where no point of the object lies in the 2 cm above half its height and the camera "
+              "sees past points 2 cm below the lowest it saw of it (what is seen is held over a part it hides "
+              "from the camera: a drill's body over its grip, a box on a narrower one), the centre is at the "
+              "height of the centroid of the seen volume (each slice the hull of the points within 2 cm above "
+              "it) instead of half way up, which lies in the air. false: always half way up."});
   f("grasp.clearance", s.grasp.clearance,
     ParamSpec{"", "Keep each object's best grasps whose hand (palm box, finger links, tips along their closing paths, "
                   "and all of it along the approach from the pre-grasp) clears the observed scene: the other "
