@@ -493,7 +493,8 @@ void for_each_param(S& s, F&& f) {
               0.001, 0.1});
   f("grasp.overhang_centre", s.grasp.overhang_centre,
     ParamSpec{"",
-              "completed: where no point of the object lies in the 2 cm above half its height and the camera "
+              "completed, an object the mirror completed: where no point of it lies in the 2 cm above half its "
+              "height and the camera "
               "sees past points 2 cm below the lowest it saw of it (what is seen is held over a part it hides "
               "from the camera: a drill's body over its grip, a box on a narrower one), the centre is at the "
               "height of the centroid of the seen volume (each slice the hull of the points within 2 cm above "
