@@ -230,6 +230,7 @@ constexpr double kOverhangWindow_m = 0.02;  // supported_centre: a slice's own v
 constexpr float kProbeDrop_m = 0.02f;       // probes this far below the lowest seen points
 constexpr float kLowestBand_m = 0.01f;      // the seen points this near the lowest are probed
 constexpr float kSeenPast_m = 0.01f;        // the camera sees past a probe: its surface this far beyond
+constexpr float kCarrier_m = 0.02f;         // a surface at most this far in front of a probe: what carries the object
 
 // supported_centre's grid: per slice (height) and column (along t1), the lowest and highest t2.
 struct SliceGrid {
@@ -278,20 +279,23 @@ struct SliceGrid {
   }
 };
 
-// True when the camera sees past most points kProbeDrop_m below the lowest seen ones (those within
-// kLowestBand_m of the lowest): nothing stands in front there, and what was seen ends above empty space.
-bool held_over_hidden(const std::vector<Vec3>& pts, std::size_t seen, const Plane& table, const ViewDepth& view) {
+// True when nothing stands in front of most points kProbeDrop_m below the lowest seen ones (those within
+// kLowestBand_m of the lowest): the camera sees past them (what was seen ends above empty space), or sees a
+// surface at most kCarrier_m in front of them (what was seen rests on it). A neighbour that hides the
+// object's lower half stands further in front.
+bool open_below(const std::vector<Vec3>& pts, std::size_t seen, const Plane& table, const ViewDepth& view) {
   float lowest = std::numeric_limits<float>::infinity();
   for (std::size_t i = 0; i < seen; ++i) lowest = std::min(lowest, table.signed_distance(pts[i]));
   const Vec3 down = -table.normal.normalized();
-  std::size_t probes = 0, past = 0;
+  std::size_t probes = 0, open = 0;
   for (std::size_t i = 0; i < seen; ++i) {
     if (table.signed_distance(pts[i]) > lowest + kLowestBand_m) continue;
     const Vec3 probe = pts[i] + kProbeDrop_m * down;
     ++probes;
-    past += view.nearest_z(probe) > probe.z() + kSeenPast_m;
+    const float z = view.nearest_z(probe);
+    open += z > probe.z() + kSeenPast_m || (z > 0 && z >= probe.z() - kCarrier_m);
   }
-  return probes > 0 && 2 * past >= probes;
+  return probes > 0 && 2 * open >= probes;
 }
 
 }  // namespace
@@ -350,7 +354,7 @@ Vec3 supported_centre(const std::vector<Vec3>& pts, const Plane& table, double s
   const SliceGrid grid{lo, hi, slices, columns, thickness, u_lo, width};
   const int window = std::max(1, int(std::lround(kOverhangWindow_m / double(thickness))));
   if (!grid.empty_from(std::clamp(int(0.5f * top / thickness), 0, slices - 1), window) ||
-      !held_over_hidden(pts, std::min(seen, pts.size()), table, *view))
+      !open_below(pts, std::min(seen, pts.size()), table, *view))
     return centre;
   const std::optional<double> height = grid.volume_height(window);
   return height ? Vec3(centre - (table.signed_distance(centre) - float(*height)) * n) : centre;

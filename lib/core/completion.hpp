@@ -72,13 +72,15 @@ Completion complete_by_symmetry(const std::vector<Vec3>& points, const Vec3& cen
 /// which the visible side and the points' density pull. `fallback` when the
 /// points have no height above the table.
 /// Ours, with `view` (the first `seen` of `points` are those the camera saw): where no
-/// point lies in the 2 cm above half way up, and the camera sees past (1 cm beyond)
-/// the points 2 cm below the lowest seen ones, what the camera sees is held over a
-/// part of the object it hides (a drill's body over its grip) or over another object
-/// (a box on a narrower one): half way up lies in the air, and the centre's height
-/// is instead the centroid's of the seen volume, each slice the hull of the points
-/// within 2 cm above it. A neighbour that hides the object's lower half stands in
-/// front of those probes: the centre stays half way up.
+/// point lies in the 2 cm above half way up, and nothing stands in front of points
+/// 2 cm below the lowest seen ones (the camera sees past them by 1 cm, or sees a
+/// surface at most 2 cm in front of them: what the object rests on), what the camera
+/// sees is held over a part of the object it hides (a drill's body over its grip) or
+/// over another object (a box on a can): half way up lies in the air or in the other
+/// object, and the centre's height is instead the centroid's of the seen volume, each
+/// slice the hull of the points within 2 cm above it. A neighbour that hides the
+/// object's lower half stands further in front of those probes: the centre stays half
+/// way up.
 Vec3 supported_centre(const std::vector<Vec3>& points, const Plane& table, double slice_m, const Vec3& fallback,
                       const ViewDepth* view = nullptr, std::size_t seen = 0);
 

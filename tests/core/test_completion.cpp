@@ -115,13 +115,23 @@ TEST_CASE("supported centre: what is held over a part it hides has its centre in
   CHECK(held.x() == Approx(half.x()).margin(1e-4));  // across the table as before
   CHECK(held.y() == Approx(half.y()).margin(1e-4));
 
-  // A neighbour in front hides the space below the body: the body may stand on the table behind it.
+  // A neighbour 4 cm in front hides the space below the body: the body may stand on the table behind it.
+  // (A surface within 2 cm in front of the probes would be what the body rests on, and count as open.)
   std::vector<Vec3> hidden = scene;
   for (float x = -0.1f; x <= 0.1f; x += 0.002f)
-    for (float z = 0; z <= 0.095f; z += 0.002f) hidden.push_back(cam.camera(Vec3(x, -0.03f, z)));
+    for (float z = 0; z <= 0.12f; z += 0.002f) hidden.push_back(cam.camera(Vec3(x, -0.06f, z)));
   const ViewDepth behind(hidden, 0.003f);
   const Vec3 kept = cam.world(supported_centre(object, table, 0.005, fallback, &behind, seen.size()));
   CHECK(kept.z() == Approx(half.z()).margin(1e-4));
+
+  // What carries it seen right below (a box under it, its front 1 cm in front of the body's): the centre
+  // rises into the body as over empty space.
+  std::vector<Vec3> carried = scene;
+  for (float x = -0.06f; x <= 0.06f; x += 0.002f)
+    for (float z = 0; z <= 0.09f; z += 0.002f) carried.push_back(cam.camera(Vec3(x, -0.0285f, z)));
+  const ViewDepth below(carried, 0.003f);
+  const Vec3 on = cam.world(supported_centre(object, table, 0.005, fallback, &below, seen.size()));
+  CHECK(on.z() == Approx(held.z()).margin(1e-4));
 
   // Something of the object half way up (its grip seen): half way up, whatever the view says.
   std::vector<Vec3> with_grip = object;

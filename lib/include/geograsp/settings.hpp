@@ -494,9 +494,10 @@ void for_each_param(S& s, F&& f) {
   f("grasp.overhang_centre", s.grasp.overhang_centre,
     ParamSpec{"",
               "completed, an object the mirror completed: where no point of it lies in the 2 cm above half its "
-              "height and the camera "
-              "sees past points 2 cm below the lowest it saw of it (what is seen is held over a part it hides "
-              "from the camera: a drill's body over its grip, a box on a narrower one), the centre is at the "
+              "height and nothing stands in front of points 2 cm below the lowest it saw of it (the camera sees "
+              "past them, or a surface at most 2 cm in front of them: what it rests on), what is seen is held "
+              "over a part it hides from the camera (a drill's body over its grip) or over another object (a "
+              "box on a narrower one), and the centre is at the "
               "height of the centroid of the seen volume (each slice the hull of the points within 2 cm above "
               "it) instead of half way up, which lies in the air. false: always half way up."});
   f("grasp.clearance", s.grasp.clearance,
