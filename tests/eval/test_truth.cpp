@@ -229,6 +229,35 @@ TEST_CASE("completed: the Mini drill standing, its body over the grip it hides, 
   }
 }
 
+TEST_CASE("completed: an object resting on another, on the shipped stacks, is grasped at its own height",
+          "[truth][method]") {
+  // Half way up its top lies in the object below: the cutting plane there met none of its points
+  // (empty_cutting_cloud). Nothing stands in front below it (the camera sees the object it rests on right
+  // there, or past it): grasp.overhang_centre puts the centre at the seen volume's height.
+  const std::pair<const char*, int> resting[] = {{"stacks_001", 6}, {"stacks_005", 3}, {"stacks_006", 4}};
+  for (const auto& [name, label] : resting) {
+    INFO(name << " label " << label);
+    const std::string cloud = test::source_path(std::string("data/samples/stacks/") + name + ".pcd");
+    const std::string truth = geograsp::truth_path_for(cloud);
+    const test::Run half_way = test::run_file(cloud, {"grasp.overhang_centre=false"});
+    const test::Run own = test::run_file(cloud);
+    const auto a = geograsp::score_against_truth(truth, half_way.loaded.cloud, half_way.result, half_way.settings);
+    const auto b = geograsp::score_against_truth(truth, own.loaded.cloud, own.result, own.settings);
+    auto of_label = [&](const nlohmann::json& t) {
+      for (const auto& o : t["objects"])
+        if (o["label"].get<int>() == label) return o;
+      return nlohmann::json();
+    };
+    const nlohmann::json before = of_label(a), after = of_label(b);
+    REQUIRE(before.is_object());
+    REQUIRE(after.is_object());
+    const int k = before["matched_object"].get<int>();
+    CHECK(half_way.result.objects[std::size_t(k)].status == geograsp::ObjectStatus::empty_cutting_cloud);
+    CHECK_FALSE(before["success"].get<bool>());
+    CHECK(after["success"].get<bool>());
+  }
+}
+
 TEST_CASE("truth: the hand in the true scene meets a neighbour, the table and its own object", "[truth][clearance]") {
   // A 6 x 8 x 20 cm box standing on a table 10 cm below its centre (z up), grasped across x at its centre;
   // the hand as the method places it (the thumb on the side that keeps the palm higher).
