@@ -232,6 +232,14 @@ constexpr float kLowestBand_m = 0.01f;      // the seen points this near the low
 constexpr float kSeenPast_m = 0.01f;        // the camera sees past a probe: its surface this far beyond
 constexpr float kCarrier_m = 0.02f;         // a surface at most this far in front of a probe: what carries the object
 
+// A column's lowest and highest t2 (at its middle, u) among a shadow's or a slice's extremes, when it has any
+// point: the hull of a shadow passes through those extremes (to within a column at its two ends).
+void add_column(std::vector<Eigen::Vector2f>& extremes, float u, float lo, float hi) {
+  if (!(lo <= hi)) return;
+  extremes.emplace_back(u, lo);
+  if (hi > lo) extremes.emplace_back(u, hi);
+}
+
 // supported_centre's grid: per slice (height) and column (along t1), the lowest and highest t2.
 struct SliceGrid {
   const std::vector<float>& lo;
@@ -264,10 +272,7 @@ struct SliceGrid {
           const std::size_t cell = std::size_t(q) * std::size_t(columns) + std::size_t(j);
           a = std::min(a, lo[cell]), b = std::max(b, hi[cell]);
         }
-        if (!(a <= b)) continue;
-        const float u = u_lo + (float(j) + 0.5f) * width;
-        extremes.emplace_back(u, a);
-        if (b > a) extremes.emplace_back(u, b);
+        add_column(extremes, u_lo + (float(j) + 0.5f) * width, a, b);
       }
       const std::vector<P2> hull = convex_hull_of_sorted(extremes);
       if (hull.size() < 3) continue;
@@ -336,10 +341,7 @@ Vec3 supported_centre(const std::vector<Vec3>& pts, const Plane& table, double s
       const std::size_t cell = std::size_t(k) * std::size_t(columns) + std::size_t(j);
       shadow_lo[std::size_t(j)] = std::min(shadow_lo[std::size_t(j)], lo[cell]);
       shadow_hi[std::size_t(j)] = std::max(shadow_hi[std::size_t(j)], hi[cell]);
-      if (!(shadow_lo[std::size_t(j)] <= shadow_hi[std::size_t(j)])) continue;
-      const float u = u_lo + (float(j) + 0.5f) * width;
-      extremes.emplace_back(u, shadow_lo[std::size_t(j)]);
-      if (shadow_hi[std::size_t(j)] > shadow_lo[std::size_t(j)]) extremes.emplace_back(u, shadow_hi[std::size_t(j)]);
+      add_column(extremes, u_lo + (float(j) + 0.5f) * width, shadow_lo[std::size_t(j)], shadow_hi[std::size_t(j)]);
     }
     const std::vector<P2> hull = convex_hull_of_sorted(extremes);
     if (hull.size() < 3) continue;

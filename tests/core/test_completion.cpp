@@ -105,11 +105,19 @@ TEST_CASE("supported centre: what is held over a part it hides has its centre in
   const Plane table = cam.table();
   const Vec3 fallback = cam.camera(Vec3(0, 0, 0.1f));
 
-  const ViewDepth view(scene, 0.003f);
+  // The centre (world frame) with the camera seeing the scene and, before the body, a wall x0..x1 wide at
+  // y, from the table up to z1 (none when x1 < x0).
+  auto centre_seeing = [&](float x0, float x1, float y, float z1) {
+    std::vector<Vec3> seen_points = scene;
+    for (float x = x0; x <= x1; x += 0.002f)
+      for (float z = 0; z <= z1; z += 0.002f) seen_points.push_back(cam.camera(Vec3(x, y, z)));
+    const ViewDepth view(seen_points, 0.003f);
+    return cam.world(supported_centre(object, table, 0.005, fallback, &view, seen.size()));
+  };
   // Half way up its top (7 cm) is air: below the body the camera sees the table.
   const Vec3 half = cam.world(supported_centre(object, table, 0.005, fallback));
   CHECK(half.z() == Approx(0.0705).margin(0.003));
-  const Vec3 held = cam.world(supported_centre(object, table, 0.005, fallback, &view, seen.size()));
+  const Vec3 held = centre_seeing(0, -1, 0, 0);
   CHECK(held.z() > 0.09f);  // inside the body: its slices from 2 cm below it up (10.5 cm)
   CHECK(held.z() == Approx(0.1055).margin(0.004));
   CHECK(held.x() == Approx(half.x()).margin(1e-4));  // across the table as before
@@ -117,26 +125,19 @@ TEST_CASE("supported centre: what is held over a part it hides has its centre in
 
   // A neighbour 4 cm in front hides the space below the body: the body may stand on the table behind it.
   // (A surface within 2 cm in front of the probes would be what the body rests on, and count as open.)
-  std::vector<Vec3> hidden = scene;
-  for (float x = -0.1f; x <= 0.1f; x += 0.002f)
-    for (float z = 0; z <= 0.12f; z += 0.002f) hidden.push_back(cam.camera(Vec3(x, -0.06f, z)));
-  const ViewDepth behind(hidden, 0.003f);
-  const Vec3 kept = cam.world(supported_centre(object, table, 0.005, fallback, &behind, seen.size()));
+  const Vec3 kept = centre_seeing(-0.1f, 0.1f, -0.06f, 0.12f);
   CHECK(kept.z() == Approx(half.z()).margin(1e-4));
 
   // What carries it seen right below (a box under it, its front 1 cm in front of the body's): the centre
   // rises into the body as over empty space.
-  std::vector<Vec3> carried = scene;
-  for (float x = -0.06f; x <= 0.06f; x += 0.002f)
-    for (float z = 0; z <= 0.09f; z += 0.002f) carried.push_back(cam.camera(Vec3(x, -0.0285f, z)));
-  const ViewDepth below(carried, 0.003f);
-  const Vec3 on = cam.world(supported_centre(object, table, 0.005, fallback, &below, seen.size()));
+  const Vec3 on = centre_seeing(-0.06f, 0.06f, -0.0285f, 0.09f);
   CHECK(on.z() == Approx(held.z()).margin(1e-4));
 
   // Something of the object half way up (its grip seen): half way up, whatever the view says.
   std::vector<Vec3> with_grip = object;
   for (float z = 0; z <= 0.09f; z += 0.002f) with_grip.insert(with_grip.begin(), cam.camera(Vec3(0.03f, -0.0185f, z)));
   const std::size_t seen_grip = seen.size() + std::size_t(with_grip.size() - object.size());
+  const ViewDepth view(scene, 0.003f);
   const Vec3 grip = cam.world(supported_centre(with_grip, table, 0.005, fallback, &view, seen_grip));
   CHECK(grip.z() == Approx(0.0705).margin(0.003));
 }

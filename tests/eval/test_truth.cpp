@@ -31,6 +31,18 @@ TruePlane table_below(double depth_m) {
   return {Vector3d(0, 0, 1), depth_m};
 }
 
+// A bundled cloud run with the overrides, and its truth verdict.
+struct Scored {
+  test::Run run;
+  nlohmann::json truth;
+};
+Scored scored(const std::string& cloud, const std::vector<std::string>& overrides = {}) {
+  Scored s{test::run_file(cloud, overrides), {}};
+  s.truth =
+      geograsp::score_against_truth(geograsp::truth_path_for(cloud), s.run.loaded.cloud, s.run.result, s.run.settings);
+  return s;
+}
+
 Closing close(const TrueObject& o, const Vector3d& a, const Vector3d& b, const ClosingHand& hand = {},
               std::optional<Eigen::Isometry3d> palm = std::nullopt) {
   return geograsp::close_hand(o, table_below(0.05), {a, b}, palm, hand, 0.03);
@@ -196,14 +208,10 @@ TEST_CASE("completed: on the Horn standing, the line moves down to the shoulder 
   for (const std::string name : {"horn_standing", "horn_standing_yaw90", "horn_standing_yaw225"}) {
     INFO(name);
     const std::string cloud = test::source_path("data/samples/objects/" + name + ".pcd");
-    const std::string truth = geograsp::truth_path_for(cloud);
-    const test::Run in_plane = test::run_file(cloud, {"grasp.line_support_radius_m=0"});
-    const test::Run carried = test::run_file(cloud);
-    const auto a = geograsp::score_against_truth(truth, in_plane.loaded.cloud, in_plane.result, in_plane.settings);
-    const auto b = geograsp::score_against_truth(truth, carried.loaded.cloud, carried.result, carried.settings);
-    INFO(b["per_object"].dump());
-    CHECK_FALSE(a["objects"][0]["success"].get<bool>());
-    CHECK(b["objects"][0]["success"].get<bool>());
+    const Scored in_plane = scored(cloud, {"grasp.line_support_radius_m=0"}), carried = scored(cloud);
+    INFO(carried.truth["per_object"].dump());
+    CHECK_FALSE(in_plane.truth["objects"][0]["success"].get<bool>());
+    CHECK(carried.truth["objects"][0]["success"].get<bool>());
   }
 }
 
@@ -214,18 +222,14 @@ TEST_CASE("completed: the Mini drill standing, its body over the grip it hides, 
   for (const std::string name : {"mini_drill_standing", "mini_drill_standing_yaw90", "mini_drill_standing_yaw225"}) {
     INFO(name);
     const std::string cloud = test::source_path("data/samples/objects/" + name + ".pcd");
-    const std::string truth = geograsp::truth_path_for(cloud);
-    const test::Run half_way = test::run_file(cloud, {"grasp.overhang_centre=false"});
-    const test::Run held = test::run_file(cloud);
-    const auto a = geograsp::score_against_truth(truth, half_way.loaded.cloud, half_way.result, half_way.settings);
-    const auto b = geograsp::score_against_truth(truth, held.loaded.cloud, held.result, held.settings);
-    INFO(b["per_object"].dump());
-    CHECK_FALSE(a["objects"][0]["success"].get<bool>());
-    CHECK(b["objects"][0]["success"].get<bool>());
+    const Scored half_way = scored(cloud, {"grasp.overhang_centre=false"}), held = scored(cloud);
+    INFO(held.truth["per_object"].dump());
+    CHECK_FALSE(half_way.truth["objects"][0]["success"].get<bool>());
+    CHECK(held.truth["objects"][0]["success"].get<bool>());
     // the centre rose into the body: more than 2 cm above half way up
-    const geograsp::Plane& t = held.result.table.plane;
-    CHECK(t.signed_distance(held.result.objects[0].axis.centroid) >
-          t.signed_distance(half_way.result.objects[0].axis.centroid) + 0.02f);
+    const geograsp::Plane& t = held.run.result.table.plane;
+    CHECK(t.signed_distance(held.run.result.objects[0].axis.centroid) >
+          t.signed_distance(half_way.run.result.objects[0].axis.centroid) + 0.02f);
   }
 }
 
@@ -238,21 +242,17 @@ TEST_CASE("completed: an object resting on another, on the shipped stacks, is gr
   for (const auto& [name, label] : resting) {
     INFO(name << " label " << label);
     const std::string cloud = test::source_path(std::string("data/samples/stacks/") + name + ".pcd");
-    const std::string truth = geograsp::truth_path_for(cloud);
-    const test::Run half_way = test::run_file(cloud, {"grasp.overhang_centre=false"});
-    const test::Run own = test::run_file(cloud);
-    const auto a = geograsp::score_against_truth(truth, half_way.loaded.cloud, half_way.result, half_way.settings);
-    const auto b = geograsp::score_against_truth(truth, own.loaded.cloud, own.result, own.settings);
+    const Scored half_way = scored(cloud, {"grasp.overhang_centre=false"}), own = scored(cloud);
     auto of_label = [&](const nlohmann::json& t) {
       for (const auto& o : t["objects"])
         if (o["label"].get<int>() == label) return o;
       return nlohmann::json();
     };
-    const nlohmann::json before = of_label(a), after = of_label(b);
+    const nlohmann::json before = of_label(half_way.truth), after = of_label(own.truth);
     REQUIRE(before.is_object());
     REQUIRE(after.is_object());
     const int k = before["matched_object"].get<int>();
-    CHECK(half_way.result.objects[std::size_t(k)].status == geograsp::ObjectStatus::empty_cutting_cloud);
+    CHECK(half_way.run.result.objects[std::size_t(k)].status == geograsp::ObjectStatus::empty_cutting_cloud);
     CHECK_FALSE(before["success"].get<bool>());
     CHECK(after["success"].get<bool>());
   }
